@@ -1,0 +1,95 @@
+// The paper's analysis chain (pp. 7-9) for one run (modes: peaks -> bands -> filtered responses -> extrema ->
+// natural frequency (Table 2) and envelope fit) and for a vacuum/in-flow pair (the two-pass fit and
+// zeta_a = zeta_tot - zeta_v, eq. 22, Table 4), each with the matrix-pencil estimate beside it.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "post/envelope_fit.hpp"
+#include "post/extrema.hpp"
+#include "post/matrix_pencil.hpp"
+#include "post/mode_filter.hpp"
+#include "post/series.hpp"
+#include "post/spectrum.hpp"
+
+namespace tamale::post {
+
+/// A time interval [begin, end] in seconds.
+struct Window {
+  double begin = 0;
+  double end = 0;
+};
+
+struct AnalysisOptions {
+  std::string column = "tip_le_normal";
+  std::vector<std::string> names;                ///< labels of the modes in frequency order (default mode1, ...)
+  std::map<std::string, Window> fit_windows;     ///< by name or 1-based index; default: paper p. 8-9 windows
+  std::map<std::string, Window> frequency_windows;
+  SpectrumOptions spectrum;
+  PeakOptions peaks;
+  FilterOptions filter;
+  PencilOptions pencil;
+  std::size_t min_extrema = 15;                  ///< fewer in a window: warning (the paper's own minimum, p. 8)
+  double disagreement_factor = 2;                ///< warn if |zeta - zeta_alt| > this * combined uncertainty
+};
+
+/// The paper's default windows for the mode at `index` (0: first bending, 1: first torsion; higher modes take the
+/// torsion windows scaled by f_torsion / f). Frequency windows p. 8, fit windows p. 9.
+Window default_frequency_window(std::size_t index, double frequency_hz, double second_mode_hz);
+Window default_fit_window(std::size_t index, double frequency_hz, double second_mode_hz);
+
+struct ModeResult {
+  std::string name;
+  Band band;                          ///< filter band and refined spectral peak
+  FrequencyEstimate frequency;        ///< from extrema in frequency_window (Table 2)
+  Window frequency_window;
+  Window fit_window;
+  std::vector<Extremum> fit_extrema;  ///< peaks/troughs in fit_window
+  EnvelopeFit fit;                    ///< A and zeta free (the paper's first pass)
+  PencilEstimate alt;                 ///< matrix pencil on the unfiltered signal in fit_window
+  std::vector<double> response;       ///< the filtered modal response on the series' t grid
+  std::vector<std::string> warnings;
+};
+
+struct ModesReport {
+  std::string source;
+  std::string column;
+  std::map<std::string, std::string> metadata;
+  bool resampled = false;
+  double dt = 0, duration = 0;
+  Spectrum spectrum;
+  std::vector<double> t;                   ///< the uniform time grid [s]
+  std::vector<ModeResult> modes;           ///< sorted by frequency
+  std::vector<std::string> warnings;       ///< run-level and every mode's, prefixed by the mode name
+};
+
+/// Modes of one history: found automatically, filtered, frequency and damping per mode. Throws AnalysisError if no
+/// peak is found, a window lies outside the signal or holds fewer than 3 extrema; InputError for a missing column.
+ModesReport analyse_modes(const Series& series, const AnalysisOptions& options = {});
+
+struct DampingMode {
+  std::string name;
+  ModeResult vacuum, flow;             ///< first pass (A, zeta free) of each run
+  double amplitude_fixed = 0;          ///< mean of the two first-pass A (paper p. 8)
+  EnvelopeFit vacuum_fixed, flow_fixed;///< second pass, zeta alone: zeta_v and zeta_tot
+  double zeta_aero = 0;                ///< eq. (22)
+  double zeta_aero_std = 0;            ///< sqrt(std_v^2 + std_tot^2)
+  double zeta_aero_alt = 0;            ///< matrix pencil: zeta_alt(flow) - zeta_alt(vacuum)
+  double zeta_aero_alt_std = 0;
+  std::vector<std::string> warnings;
+};
+
+struct DampingReport {
+  ModesReport vacuum, flow;
+  std::vector<DampingMode> modes;      ///< matched by frequency order, sorted by frequency
+  std::vector<std::string> warnings;
+};
+
+/// The two-pass damping of the paper (p. 8) for every mode found in both runs. Throws AnalysisError if the runs'
+/// modes cannot be matched (different counts or a frequency shift larger than the band).
+DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options = {});
+
+}  // namespace tamale::post
