@@ -72,19 +72,56 @@ std::vector<std::array<int, 4>> boundary_faces(const HexMesh& mesh) {
 
 MeshAxes mesh_axes(const HexMesh& mesh) {
   check(mesh);
-  Vec3 lo{std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-  Vec3 hi{-lo[0], -lo[1], -lo[2]};
+  Vec3 mean{0, 0, 0};
   for (const auto& p : mesh.points)
-    for (std::size_t k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], p[k]);
-      hi[k] = std::max(hi[k], p[k]);
-    }
-  std::array<int, 3> order{0, 1, 2};
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return hi[static_cast<std::size_t>(a)] - lo[static_cast<std::size_t>(a)] >
-           hi[static_cast<std::size_t>(b)] - lo[static_cast<std::size_t>(b)];
-  });
-  return {order[0], order[1], order[2]};
+    for (std::size_t k = 0; k < 3; ++k) mean[k] += p[k] / static_cast<double>(mesh.points.size());
+  std::array<std::array<double, 3>, 3> a{};
+  for (const auto& p : mesh.points)
+    for (std::size_t i = 0; i < 3; ++i)
+      for (std::size_t j = 0; j < 3; ++j) a[i][j] += (p[i] - mean[i]) * (p[j] - mean[j]);
+  // Cyclic Jacobi rotations: converges to machine precision for a 3x3 symmetric matrix in a few sweeps.
+  std::array<std::array<double, 3>, 3> v{{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+  for (int sweep = 0; sweep < 30; ++sweep) {
+    const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
+    if (off <= 1e-30 * (a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2]) + 1e-300) break;
+    for (std::size_t p = 0; p < 2; ++p)
+      for (std::size_t q = p + 1; q < 3; ++q) {
+        if (a[p][q] == 0) continue;
+        const double theta = 0.5 * std::atan2(2 * a[p][q], a[q][q] - a[p][p]);
+        const double c = std::cos(theta), s = std::sin(theta);
+        for (std::size_t k = 0; k < 3; ++k) {  // A <- A J
+          const double akp = a[k][p], akq = a[k][q];
+          a[k][p] = c * akp - s * akq;
+          a[k][q] = s * akp + c * akq;
+        }
+        for (std::size_t k = 0; k < 3; ++k) {  // A <- J^T A
+          const double apk = a[p][k], aqk = a[q][k];
+          a[p][k] = c * apk - s * aqk;
+          a[q][k] = s * apk + c * aqk;
+        }
+        for (std::size_t k = 0; k < 3; ++k) {
+          const double vkp = v[k][p], vkq = v[k][q];
+          v[k][p] = c * vkp - s * vkq;
+          v[k][q] = s * vkp + c * vkq;
+        }
+      }
+  }
+  std::array<std::size_t, 3> order{0, 1, 2};
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return a[x][x] > a[y][y]; });
+  const auto column = [&](std::size_t j) {
+    Vec3 e{v[0][j], v[1][j], v[2][j]};
+    std::size_t big = 0;
+    for (std::size_t k = 1; k < 3; ++k)
+      if (std::abs(e[k]) > std::abs(e[big]) + 1e-12) big = k;
+    if (e[big] < 0)
+      for (auto& x : e) x = -x;
+    return e;
+  };
+  MeshAxes ax;
+  ax.span = column(order[0]);
+  ax.chord = column(order[1]);
+  ax.thickness = cross(ax.span, ax.chord);  // right-handed, so the picture is never mirrored
+  return ax;
 }
 
 Image render_mesh(const HexMesh& mesh, const MeshViewSpec& spec) {
@@ -99,9 +136,8 @@ Image render_mesh(const HexMesh& mesh, const MeshViewSpec& spec) {
   const MeshAxes ax = mesh_axes(mesh);
 
   // Camera basis: right = chord, up = span, toward = thickness, turned by azimuth about up, then elevation.
-  const auto unit = [](int k) { Vec3 v{0, 0, 0}; v[static_cast<std::size_t>(k)] = 1; return v; };
   const double az = spec.azimuth_deg * std::numbers::pi / 180, el = spec.elevation_deg * std::numbers::pi / 180;
-  const Vec3 c = unit(ax.chord), s = unit(ax.span), t = unit(ax.thickness);
+  const Vec3 c = ax.chord, s = ax.span, t = ax.thickness;
   Vec3 right{}, toward{};
   for (std::size_t k = 0; k < 3; ++k) {
     right[k] = std::cos(az) * c[k] - std::sin(az) * t[k];
@@ -257,30 +293,38 @@ Image render_mesh(const HexMesh& mesh, const MeshViewSpec& spec) {
   return img;
 }
 
-std::vector<Polygon> tip_section(const HexMesh& mesh, double scale, const std::vector<Rgba>& block_colors) {
+SectionView tip_section(const HexMesh& mesh, double scale, const std::vector<Rgba>& block_colors, int rotation_axis) {
   const MeshAxes ax = mesh_axes(mesh);
-  const auto sp = static_cast<std::size_t>(ax.span);
+  const bool cylinder = rotation_axis >= 0 && rotation_axis < 3;
+  const auto ra = static_cast<std::size_t>(cylinder ? rotation_axis : 0);
+  const std::size_t u = (ra + 1) % 3, w = (ra + 2) % 3;  // the plane normal to the rotation axis
+  const auto span_of = [&](const Vec3& p) { return cylinder ? std::hypot(p[u], p[w]) : dot(p, ax.span); };
   double top = -std::numeric_limits<double>::max(), bottom = std::numeric_limits<double>::max();
   for (const auto& p : mesh.points) {
-    top = std::max(top, p[sp]);
-    bottom = std::min(bottom, p[sp]);
+    top = std::max(top, span_of(p));
+    bottom = std::min(bottom, span_of(p));
   }
   const double tol = 1e-6 * std::max(top - bottom, 1e-30);
-  std::vector<Polygon> out;
+  const auto coords = [&](const Vec3& p) -> std::array<double, 2> {
+    if (cylinder) return {p[ra] * scale, top * std::atan2(p[w], p[u]) * scale};
+    return {dot(p, ax.chord) * scale, dot(p, ax.thickness) * scale};
+  };
+  SectionView out;
+  static constexpr const char* names[3] = {"x", "y", "z"};
+  out.x_name = cylinder ? std::string("axial ") + names[ra] : "chordwise";
+  out.y_name = cylinder ? "circumferential r·θ" : "thickness";
   for (std::size_t e = 0; e < mesh.hexes.size(); ++e) {
     const int block = e < mesh.block.size() ? mesh.block[e] : 0;
     for (const auto& f : kHexFaces) {
       bool on_tip = true;
-      for (int j : f) on_tip = on_tip && std::abs(mesh.points[static_cast<std::size_t>(mesh.hexes[e][static_cast<std::size_t>(j)])][sp] - top) <= tol;
+      for (int j : f)
+        on_tip = on_tip && std::abs(span_of(mesh.points[static_cast<std::size_t>(mesh.hexes[e][static_cast<std::size_t>(j)])]) - top) <= tol;
       if (!on_tip) continue;
       Polygon poly;
       const auto b = static_cast<std::size_t>(std::abs(block));
       poly.fill = b < block_colors.size() ? block_colors[b] : block_color(block);
-      for (int j : f) {
-        const auto& p = mesh.points[static_cast<std::size_t>(mesh.hexes[e][static_cast<std::size_t>(j)])];
-        poly.points.push_back({p[static_cast<std::size_t>(ax.chord)] * scale, p[static_cast<std::size_t>(ax.thickness)] * scale});
-      }
-      out.push_back(std::move(poly));
+      for (int j : f) poly.points.push_back(coords(mesh.points[static_cast<std::size_t>(mesh.hexes[e][static_cast<std::size_t>(j)])]));
+      out.polygons.push_back(std::move(poly));
     }
   }
   return out;

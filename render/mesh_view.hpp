@@ -38,17 +38,26 @@ struct MeshViewSpec {
 /// that the right-hand normal points out of the element.
 std::vector<std::array<int, 4>> boundary_faces(const HexMesh& mesh);
 
-/// The principal axes of the picture: span = longest bounding-box extent, thickness = shortest, chord = the other.
+/// The principal axes of the node cloud (unit vectors): span = largest spread, thickness = smallest, chord = the
+/// other; a twisted, staggered blade is seen along its mean thickness normal whatever its orientation in space.
+/// Signs are fixed (largest component positive) so the camera does not flip between runs.
 struct MeshAxes {
-  int span = 2, chord = 0, thickness = 1;
+  std::array<double, 3> span{0, 0, 1}, chord{1, 0, 0}, thickness{0, 1, 0};
 };
 MeshAxes mesh_axes(const HexMesh& mesh);
 
 /// Shaded 3-D view. Throws RenderError (font/GL) or std::invalid_argument (empty mesh, bad node id, field size).
 Image render_mesh(const HexMesh& mesh, const MeshViewSpec& spec);
 
-/// The boundary faces lying in the outermost span plane (the blade tip), as polygons in (chord, thickness)
-/// coordinates scaled by `scale` (e.g. 100 for cm), filled by block colour.
-std::vector<Polygon> tip_section(const HexMesh& mesh, double scale, const std::vector<Rgba>& block_colors);
+/// Coordinates of a tip section picture.
+struct SectionView {
+  std::vector<Polygon> polygons;  ///< in the section's 2-D coordinates times `scale`
+  std::string x_name, y_name;     ///< what the two coordinates are ("axial z", "circumferential r·θ", ...)
+};
+
+/// The element faces lying on the blade tip, filled by block colour. With a rotation axis (0, 1, 2 = x, y, z) the
+/// tip is the outermost cylinder r = r_max about it and the section is unrolled to (axial, r_max·θ), the
+/// blade-to-blade view of the paper's Fig. 3; without one it is the outermost plane along the span axis.
+SectionView tip_section(const HexMesh& mesh, double scale, const std::vector<Rgba>& block_colors, int rotation_axis = -1);
 
 }  // namespace tamale::render

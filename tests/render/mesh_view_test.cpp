@@ -1,6 +1,8 @@
 // Mesh pictures: boundary extraction of a block of hexahedra, the camera axes, a rendered view and the tip section.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "render/mesh_view.hpp"
 
 using namespace tamale::render;
@@ -30,9 +32,9 @@ TEST(MeshView, BoundaryFacesOfABlockAreItsSurfaceQuads) {
 TEST(MeshView, AxesFollowTheExtents) {
   const HexMesh m = box_mesh(4, 1, 8, 0.05, 0.005, 0.1);  // chord x, thickness y, span z
   const MeshAxes a = mesh_axes(m);
-  EXPECT_EQ(a.span, 2);
-  EXPECT_EQ(a.chord, 0);
-  EXPECT_EQ(a.thickness, 1);
+  EXPECT_NEAR(a.span[2], 1.0, 1e-9);
+  EXPECT_NEAR(a.chord[0], 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(a.thickness[1]), 1.0, 1e-9);
 }
 
 TEST(MeshView, RendersTheBladeInTheMiddleOnWhite) {
@@ -59,14 +61,38 @@ TEST(MeshView, FieldSizeMismatchAndBadIdsThrow) {
 
 TEST(MeshView, TipSectionHasTheTopLayerFaces) {
   const HexMesh m = box_mesh(6, 2, 10, 0.05, 0.005, 0.1);
-  const auto polys = tip_section(m, 100.0, {});
+  const auto polys = tip_section(m, 100.0, {}).polygons;
   ASSERT_EQ(polys.size(), 12u);
   for (const auto& p : polys) {
     ASSERT_EQ(p.points.size(), 4u);
     for (const auto& q : p.points) {
       EXPECT_GE(q[0], -1e-9);
       EXPECT_LE(q[0], 5.0 + 1e-9);  // chord in cm
-      EXPECT_LE(q[1], 0.5 + 1e-9);  // thickness in cm
+      EXPECT_LE(std::abs(q[1]), 0.5 + 1e-9);  // thickness in cm
     }
   }
+}
+
+TEST(MeshView, TipSectionAboutARotationAxisUsesTheOuterCylinder) {
+  // One ring sector of hexahedra between r = 1 and r = 2 about z: only the r = 2 faces are the tip.
+  HexMesh m;
+  const int n = 4;
+  for (int k = 0; k <= 1; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= 1; ++i) {
+        const double r = 1.0 + i, th = 0.1 * j;
+        m.points.push_back({r * std::cos(th), r * std::sin(th), 0.3 * k});
+      }
+  const auto id = [&](int i, int j, int k) { return (k * (n + 1) + j) * 2 + i; };
+  for (int j = 0; j < n; ++j)
+    m.hexes.push_back({id(0, j, 0), id(1, j, 0), id(1, j + 1, 0), id(0, j + 1, 0), id(0, j, 1), id(1, j, 1),
+                       id(1, j + 1, 1), id(0, j + 1, 1)});
+  const SectionView v = tip_section(m, 1.0, {}, 2);
+  ASSERT_EQ(v.polygons.size(), static_cast<std::size_t>(n));
+  for (const auto& p : v.polygons)
+    for (const auto& q : p.points) {
+      EXPECT_GE(q[0], -1e-12);
+      EXPECT_LE(q[0], 0.3 + 1e-12);
+      EXPECT_LE(q[1], 2.0 * 0.1 * n + 1e-9);  // r_max * theta
+    }
 }
