@@ -36,8 +36,8 @@ struct PencilOptions {
   std::size_t subwindows = 6;       ///< sub-windows of 2/3 the window, evenly shifted, for zeta_std
 };
 
-/// Estimates the pole nearest `target_hz` inside [band_low_hz, band_high_hz) from x (already mean-removed, the
-/// output of prepare_signal) in [t_begin, t_end]. n_modes is the number of modes in the signal; top_hz the highest
+/// Estimates the pole nearest `target_hz` inside [band_low_hz, band_high_hz) from the history x (x[i] at t0 + i dt)
+/// in [t_begin, t_end]. n_modes is the number of modes in the signal; top_hz the highest
 /// mode frequency (sets the decimation). Throws AnalysisError if no pole lies in the band.
 PencilEstimate estimate_pencil(const std::vector<double>& x, double t0, double dt, double t_begin, double t_end,
                                double target_hz, double band_low_hz, double band_high_hz, std::size_t n_modes,

@@ -10,10 +10,17 @@
 
 namespace tamale::post {
 
-/// Edge handling for the FFT filter. See post/README.md for why the defaults are what they are.
+/// How the record's two ends are presented to the FFT (see mode_filter.cpp and post/README.md).
+enum class EdgeHandling {
+  circular,  ///< plain FFT of the N samples: the record wraps around (the end's step rings onto t = 0)
+  zero_pad,  ///< zeros beyond the record: no wrap-around, but the record's ends are still steps or kinks
+  taper,     ///< zero padding and a half-cosine taper over the record's last end_taper_fraction
+  reflect,   ///< taper, and before t = 0 the record reflected point-symmetrically about its first sample: C1 there
+};
+
 struct FilterOptions {
-  bool zero_pad = true;              ///< FFT length >= 2N: linear, not circular, convolution (no wrap-around)
-  double end_taper_fraction = 0.1;   ///< half-cosine taper over this last fraction of the record (0: none)
+  EdgeHandling edges = EdgeHandling::reflect;
+  double end_taper_fraction = 0.1;  ///< used by taper and reflect; default windows stay out of this part
 };
 
 /// Frequency band [low_hz, high_hz) assigned to one mode.
@@ -24,7 +31,7 @@ struct Band {
 };
 
 /// Bands around sorted peaks: inner cutoffs at the PSD minimum between neighbours (paper p. 7); below the first peak
-/// the minimum between DC and it, above the last the minimum between it and min(2 f_last, Nyquist).
+/// the minimum between f_first / 2 and it, above the last the minimum between it and min(2 f_last, Nyquist).
 std::vector<Band> compute_bands(const Spectrum& spectrum, const std::vector<SpectralPeak>& peaks);
 
 /// Subtracts the steady part of x (its mean), applies the edge handling and returns x restricted to the band,
@@ -36,7 +43,7 @@ std::vector<double> band_filter(const std::vector<double>& x, double dt, const B
 std::vector<std::vector<double>> band_filter(const std::vector<double>& x, double dt, const std::vector<Band>& bands,
                                              const FilterOptions& options = {});
 
-/// x minus its mean, end-tapered as the filter does (the signal the filter and the matrix pencil both see).
-std::vector<double> prepare_signal(const std::vector<double>& x, const FilterOptions& options = {});
+/// x minus its steady part (the mean): the signal whose bands band_filter returns.
+std::vector<double> remove_steady(const std::vector<double>& x);
 
 }  // namespace tamale::post
