@@ -1,21 +1,687 @@
-// The figure sets of tamale-post figures (see figures.hpp). Early version: writes index.md only, so that
-// the CLI links while render/ lands.
+// The figure sets of tamale-post figures (see figures.hpp). Runs are classified from their history metadata and
+// run.json (vacuum or in flow, rpm, impulse mode), analysed with post/damping.hpp, and drawn with render/. Each
+// figure says in its caption which figure of Gottfried & Fleeter it corresponds to. A figure whose analysis fails
+// (no peak, too few extrema) is listed in index.md with the reason; only when nothing at all can be drawn is it an error.
 #include "post/figures.hpp"
 
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
-#include <stdexcept>
+#include <functional>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "post/damping.hpp"
+#include "post/error.hpp"
+#include "post/series.hpp"
+#include "render/colormap.hpp"
+#include "render/mesh_view.hpp"
+#include "render/plot.hpp"
+#include "render/png.hpp"
+#include "tamale_version.hpp"
 
 namespace tamale::post {
+namespace fs = std::filesystem;
+namespace r = tamale::render;
 
-std::vector<FigureRecord> write_figures(const std::vector<std::filesystem::path>& runs,
-                                        const std::filesystem::path& out_dir, const FigureOptions& options) {
-  (void)options;
-  if (runs.empty()) throw std::invalid_argument("write_figures: no run directories given");
-  std::filesystem::create_directories(out_dir);
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// ---------- what a run is ----------
+
+enum class Medium { vacuum, flow };
+
+struct Run {
+  fs::path dir;
+  std::string name;                 ///< legend name (FigureOptions::names, else derived)
+  bool named = false;               ///< name came from the user
+  std::optional<Series> series;     ///< history.csv, when present
+  bool has_mesh = false;
+  double rpm = 0;
+  std::string impulse;              ///< "bending", "torsion", "both" or "" (unknown)
+  Medium medium = Medium::vacuum;
+  std::string case_hash;
+  double hourglass_q = std::numeric_limits<double>::quiet_NaN();
+};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// First value stored under `key` anywhere in j (depth first, object keys in order).
+const nlohmann::json* find_key(const nlohmann::json& j, const std::string& key) {
+  if (j.is_object()) {
+    if (auto it = j.find(key); it != j.end()) return &*it;
+    for (const auto& [k, v] : j.items())
+      if (const auto* hit = find_key(v, key)) return hit;
+  } else if (j.is_array()) {
+    for (const auto& v : j)
+      if (const auto* hit = find_key(v, key)) return hit;
+  }
+  return nullptr;
+}
+
+std::optional<double> number_of(const nlohmann::json* j) {
+  if (!j) return std::nullopt;
+  if (j->is_number()) return j->get<double>();
+  if (j->is_string()) {
+    try {
+      return std::stod(j->get<std::string>());
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string normalise_impulse(std::string s) {
+  s = lower(s);
+  if (s.find("both") != std::string::npos || (s.find("bend") != std::string::npos && s.find("tors") != std::string::npos))
+    return "both";
+  if (s.find("tors") != std::string::npos) return "torsion";
+  if (s.find("bend") != std::string::npos) return "bending";
+  return "";
+}
+
+bool truthy(const std::string& v) {
+  const std::string s = lower(v);
+  return !(s.empty() || s == "0" || s == "false" || s == "no" || s == "off" || s == "none" || s == "vacuum");
+}
+
+// In flow when the history says so (`medium`/`environment`: flow, or a `fluid` key that is on), else run.json
+// (the same keys, or a "fluid" object), else the directory name ("flow"/"inflow" without "vacuum").
+Medium medium_of(const std::map<std::string, std::string>& meta, const nlohmann::json& run_json, const fs::path& dir) {
+  for (const char* key : {"medium", "environment"}) {
+    if (auto it = meta.find(key); it != meta.end()) return lower(it->second).find("flow") != std::string::npos ? Medium::flow : Medium::vacuum;
+    if (const auto* j = find_key(run_json, key); j && j->is_string())
+      return lower(j->get<std::string>()).find("flow") != std::string::npos ? Medium::flow : Medium::vacuum;
+  }
+  if (auto it = meta.find("fluid"); it != meta.end()) return truthy(it->second) ? Medium::flow : Medium::vacuum;
+  if (const auto* j = find_key(run_json, "fluid")) {
+    if (j->is_boolean()) return j->get<bool>() ? Medium::flow : Medium::vacuum;
+    if (j->is_object() && !j->empty()) return Medium::flow;
+    if (j->is_string()) return truthy(j->get<std::string>()) ? Medium::flow : Medium::vacuum;
+  }
+  const std::string name = lower(fs::weakly_canonical(dir).filename().string());
+  return name.find("flow") != std::string::npos && name.find("vacuum") == std::string::npos ? Medium::flow
+                                                                                              : Medium::vacuum;
+}
+
+std::string rpm_text(double rpm) {
+  auto n = static_cast<long long>(std::llround(rpm));
+  std::string digits = std::to_string(n < 0 ? -n : n), out;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) out += ',';
+    out += digits[i];
+  }
+  return (n < 0 ? "-" : "") + out + " rpm";
+}
+
+Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& options) {
+  Run run;
+  run.dir = dir;
+  if (!fs::exists(dir)) throw InputError("figures: run directory " + dir.string() + " does not exist");
+  nlohmann::json run_json = nlohmann::json::object();
+  if (const fs::path p = dir / "run.json"; fs::is_regular_file(p)) {
+    std::ifstream f(p);
+    try {
+      run_json = nlohmann::json::parse(f);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("figures: " + p.string() + " is not valid JSON: " + e.what());
+    }
+  }
+  const bool has_history = fs::is_regular_file(fs::is_directory(dir) ? dir / "history.csv" : dir);
+  run.has_mesh = fs::is_directory(dir) && fs::is_regular_file(dir / "mesh.vtu");
+  if (!has_history && !run.has_mesh)
+    throw InputError("figures: " + dir.string() + " has neither history.csv nor mesh.vtu");
+  if (has_history) run.series = read_series(dir);
+  const std::map<std::string, std::string> meta = run.series ? run.series->metadata : std::map<std::string, std::string>{};
+
+  if (auto it = meta.find("rpm"); it != meta.end()) run.rpm = std::stod(it->second);
+  else if (auto v = number_of(find_key(run_json, "rpm"))) run.rpm = *v;
+  if (auto it = meta.find("impulse_mode"); it != meta.end()) run.impulse = normalise_impulse(it->second);
+  else if (const auto* j = find_key(run_json, "impulse_mode"); j && j->is_string()) run.impulse = normalise_impulse(j->get<std::string>());
+  else if (const auto* i = find_key(run_json, "impulse"); i && i->is_object() && i->contains("mode") && (*i)["mode"].is_string())
+    run.impulse = normalise_impulse((*i)["mode"].get<std::string>());
+  if (auto it = meta.find("hourglass_q"); it != meta.end()) run.hourglass_q = std::stod(it->second);
+  else if (auto v = number_of(find_key(run_json, "hourglass_q"))) run.hourglass_q = *v;
+  for (const char* key : {"case_sha256", "case_hash", "sha256"})
+    if (const auto* j = find_key(run_json, key); j && j->is_string()) {
+      run.case_hash = j->get<std::string>();
+      break;
+    }
+  run.medium = medium_of(meta, run_json, dir);
+  if (index < options.names.size()) {
+    run.name = options.names[index];
+    run.named = true;
+  } else {
+    run.name = fs::weakly_canonical(dir).filename().string();
+  }
+  return run;
+}
+
+// ---------- drawing helpers ----------
+
+struct Units {
+  double scale = 1;    ///< data unit -> plotted unit
+  std::string label;   ///< axis label with unit
+  std::string psd_label;
+};
+
+Units units_of(const std::string& column) {
+  if (column.rfind("tip_", 0) == 0) {
+    const std::string where = column.find("_le_") != std::string::npos   ? "leading-edge "
+                              : column.find("_te_") != std::string::npos ? "trailing-edge "
+                              : column.find("_mid_") != std::string::npos ? "mid-chord "
+                                                                          : "";
+    return {100, "tip " + where + "displacement normal to chord [cm]", "PSD [cm²/Hz]"};
+  }
+  return {1, column, "PSD of " + column + " [unit²/Hz]"};
+}
+
+std::vector<double> scaled(const std::vector<double>& v, double s) {
+  std::vector<double> out(v.size());
+  std::transform(v.begin(), v.end(), out.begin(), [s](double x) { return x * s; });
+  return out;
+}
+
+const std::vector<double>& ms_axis(const std::vector<double>& t, std::vector<double>& storage) {
+  storage = scaled(t, 1e3);
+  return storage;
+}
+
+class Writer {
+ public:
+  Writer(fs::path dir, const FigureOptions& o) : dir_(std::move(dir)), options_(o) {}
+
+  /// Runs draw() (which renders the image), writes it as PNG and records it; analysis errors become skips.
+  void figure(const std::string& file, const std::string& caption, const std::string& case_hash,
+              const std::function<r::Image()>& draw) {
+    const auto t0 = Clock::now();
+    try {
+      const r::Image img = draw();
+      r::write_png(img, dir_ / file, {caption, std::string("tamale-post ") + tamale::kVersion, case_hash});
+      records_.push_back({file, caption, std::chrono::duration<double>(Clock::now() - t0).count()});
+    } catch (const AnalysisError& e) {
+      skipped_.push_back(file + ": " + e.what());
+    }
+  }
+  /// Lists a figure that could not be drawn, with the reason, in index.md.
+  void skip(const std::string& file, const std::string& why) { skipped_.push_back(file + ": " + why); }
+  r::PlotSpec plot() const {
+    r::PlotSpec p;
+    p.width = options_.width;
+    p.height = options_.height;
+    return p;
+  }
+  std::vector<FigureRecord>& records() { return records_; }
+  const std::vector<std::string>& skipped() const { return skipped_; }
+
+ private:
+  fs::path dir_;
+  const FigureOptions& options_;
+  std::vector<FigureRecord> records_;
+  std::vector<std::string> skipped_;
+};
+
+AnalysisOptions analysis_options(const FigureOptions& o) {
+  AnalysisOptions a;
+  a.column = o.column;
+  a.names = {"bending", "torsion"};
+  return a;
+}
+
+// Display name of mode k of n found, given the impulse: a torsion run with one peak found has only torsion.
+std::string mode_name(std::size_t k, std::size_t n, const std::string& impulse) {
+  if (n == 1 && impulse == "torsion") return "torsion";
+  if (k == 0) return "bending";
+  if (k == 1) return "torsion";
+  return "mode " + std::to_string(k + 1);
+}
+
+// The modes an impulse is meant to excite (the paper's Figs. 7, 9, 11 show those).
+std::vector<std::size_t> modes_to_show(std::size_t n, const std::string& impulse) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string name = mode_name(k, n, impulse);
+    if (impulse == "both" || impulse.empty() || name == impulse) out.push_back(k);
+  }
+  if (out.empty())
+    for (std::size_t k = 0; k < n; ++k) out.push_back(k);
+  return out;
+}
+
+std::string impulse_text(const std::string& impulse) {
+  if (impulse == "both") return "bending/torsion impulse";
+  if (impulse.empty()) return "impulse";
+  return impulse + " impulse";
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Figs. 4, 5: tip response of vacuum runs with one impulse mode at several speeds.
+r::Image draw_speed_overlay(const Writer& w, const std::vector<const Run*>& runs, const std::string& impulse,
+                            const Units& u, const std::string& column) {
+  r::PlotSpec p = w.plot();
+  p.title = "Blade tip responses in a vacuum for " + impulse_text(impulse);
+  p.x.label = "time [ms]";
+  p.y.label = u.label;
+  const r::LineStyle styles[3] = {r::LineStyle::solid, r::LineStyle::dashed, r::LineStyle::dotted};
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::vector<double> tms;
+    r::Series s;
+    s.label = runs[i]->named ? runs[i]->name : rpm_text(runs[i]->rpm);
+    s.x = ms_axis(runs[i]->series->t, tms);
+    s.y = scaled(runs[i]->series->column(column), u.scale);
+    s.color = r::series_color(i);
+    s.style = styles[i % 3];
+    s.line_width = 2.2;
+    p.series.push_back(std::move(s));
+  }
+  return r::render_plot(p).image;
+}
+
+// Fig. 6: PSD with the detected peaks labelled and the filter cutoffs between them.
+r::Image draw_psd(const Writer& w, const Run& run, const ModesReport& rep, const Units& u) {
+  r::PlotSpec p = w.plot();
+  p.title = "Frequency response to " + impulse_text(run.impulse) + ", " + rpm_text(run.rpm) + ", vacuum";
+  p.x.label = "frequency [Hz]";
+  p.y.label = u.psd_label;
+  p.y.log = true;
+  const auto& sp = rep.spectrum;
+  double f_top = 0;
+  for (const auto& m : rep.modes) f_top = std::max({f_top, 1.6 * m.band.peak_hz, m.band.high_hz * 1.1});
+  f_top = std::min(f_top, sp.frequency.empty() ? 1.0 : sp.frequency.back());
+  const double psd_scale = u.scale * u.scale;
+  r::Series s;
+  s.label = "PSD";
+  s.color = r::series_color(0);
+  s.line_width = 2.2;
+  double top = 0;
+  for (std::size_t k = 1; k < sp.frequency.size() && sp.frequency[k] <= f_top; ++k) {
+    s.x.push_back(sp.frequency[k]);
+    s.y.push_back(sp.psd[k] * psd_scale);
+    top = std::max(top, s.y.back());
+  }
+  p.x.min = 0.0;
+  p.x.max = f_top;
+  p.y.min = top * 1e-8;
+  p.y.max = top * 20;
+  p.series.push_back(std::move(s));
+  r::Series peaks;
+  peaks.label = "detected peaks";
+  peaks.style = r::LineStyle::none;
+  peaks.marker = r::Marker::circle;
+  peaks.color = r::series_color(1);
+  for (std::size_t k = 0; k < rep.modes.size(); ++k) {
+    const auto& m = rep.modes[k];
+    const auto bin = static_cast<std::size_t>(std::lround(m.band.peak_hz / sp.df));
+    const double y = bin < sp.psd.size() ? sp.psd[bin] * psd_scale : top;
+    peaks.x.push_back(m.band.peak_hz);
+    peaks.y.push_back(y);
+    p.annotations.push_back({m.band.peak_hz, y, fmt("%.0f Hz", m.band.peak_hz) + " (" +
+                             mode_name(k, rep.modes.size(), run.impulse) + ")"});
+    if (k + 1 < rep.modes.size())
+      p.vlines.push_back({m.band.high_hz, "filter cutoff " + fmt("%.0f Hz", m.band.high_hz), {90, 90, 90, 255},
+                          r::LineStyle::dashed, 2.0});
+  }
+  p.series.push_back(std::move(peaks));
+  return r::render_plot(p).image;
+}
+
+// Figs. 8, 10, 12: the raw tip responses of the vacuum and in-flow run.
+r::Image draw_pair_raw(const Writer& w, const Run& vac, const Run& flow, const Units& u, const std::string& column,
+                       const std::string& title) {
+  r::PlotSpec p = w.plot();
+  p.title = title;
+  p.x.label = "time [ms]";
+  p.y.label = u.label;
+  std::vector<double> tms;
+  p.series.push_back({vac.named ? vac.name : "in vacuum", ms_axis(vac.series->t, tms),
+                      scaled(vac.series->column(column), u.scale), r::series_color(0), r::LineStyle::solid, 2.0});
+  p.series.push_back({flow.named ? flow.name : "in flow", ms_axis(flow.series->t, tms),
+                      scaled(flow.series->column(column), u.scale), r::series_color(1), r::LineStyle::dashed, 2.0});
+  return r::render_plot(p).image;
+}
+
+// Figs. 7, 9, 11, 13: one mode's filtered responses, the extracted peaks/troughs in the fit window and the
+// second-pass envelopes ±A exp(-t ω_n ζ) with the common A.
+r::Image draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const DampingReport& rep, std::size_t k,
+                        const Units& u, const std::string& title) {
+  const DampingMode& m = rep.modes[k];
+  r::PlotSpec p = w.plot();
+  p.title = title;
+  p.x.label = "time [ms]";
+  p.y.label = u.label;
+  std::vector<double> tms;
+  std::vector<r::Series> lines, envelopes, markers;  // drawn in this order: markers stay visible on top
+  const auto add_run = [&](const ModesReport& run_rep, const ModeResult& mode, const EnvelopeFit& fit, const Run& run,
+                           const std::string& zeta_name, std::size_t color, r::LineStyle style, double width,
+                           r::Marker marker) {
+    const std::string who = run.named ? run.name : (run.medium == Medium::flow ? "in flow" : "vacuum");
+    lines.push_back({who, ms_axis(run_rep.t, tms), scaled(mode.response, u.scale), r::series_color(color), style, width});
+    r::Series ex;
+    ex.label = who + " peaks/troughs";
+    ex.style = r::LineStyle::none;
+    ex.marker = marker;
+    ex.marker_size = 10;
+    ex.color = r::series_color(color);
+    for (const auto& e : mode.fit_extrema) {
+      ex.x.push_back(e.t * 1e3);
+      ex.y.push_back(e.value * u.scale);
+    }
+    markers.push_back(std::move(ex));
+    // The envelope over the whole record, both signs, as one series with a NaN gap between the branches.
+    r::Series env;
+    env.label = who + " fit " + zeta_name + " = " + fmt("%.4g", fit.zeta);
+    env.style = r::LineStyle::dotted;
+    env.line_width = 3.2;
+    env.color = r::series_color(color + 2);
+    const double t_end = run_rep.t.back();
+    for (int sign : {1, -1}) {
+      for (int i = 0; i <= 400; ++i) {
+        const double t = t_end * i / 400.0;
+        env.x.push_back(t * 1e3);
+        env.y.push_back(sign * fit.amplitude * std::exp(-t * fit.omega_n * fit.zeta) * u.scale);
+      }
+      env.x.push_back(std::numeric_limits<double>::quiet_NaN());
+      env.y.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
+    envelopes.push_back(std::move(env));
+  };
+  add_run(rep.vacuum, m.vacuum, m.vacuum_fixed, vac, "ζ_v", 0, r::LineStyle::solid, 1.6, r::Marker::circle);
+  add_run(rep.flow, m.flow, m.flow_fixed, flow, "ζ_tot", 1, r::LineStyle::dashed, 2.4, r::Marker::square);
+  for (auto* group : {&lines, &envelopes, &markers})
+    for (auto& s : *group) p.series.push_back(std::move(s));
+  p.vlines.push_back({m.vacuum.fit_window.begin * 1e3, "fit window", {150, 150, 150, 255}, r::LineStyle::dotted, 1.5});
+  p.vlines.push_back({m.vacuum.fit_window.end * 1e3, "", {150, 150, 150, 255}, r::LineStyle::dotted, 1.5});
+  // Room above the signal for the legend.
+  double top = 0;
+  for (const auto& s : p.series)
+    for (double y : s.y)
+      if (std::isfinite(y)) top = std::max(top, std::abs(y));
+  p.y.min = -top * 1.15;
+  p.y.max = top * 2.1;
+  return r::render_plot(p).image;
+}
+
+// ---------- the mesh set (Figs. 2, 3) ----------
+
+r::HexMesh read_vtu_mesh(const fs::path& file, std::vector<std::array<double, 3>>* displacement = nullptr) {
+  if (!fs::is_regular_file(file)) throw InputError("figures: " + file.string() + " not found");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (!grid || grid->GetNumberOfPoints() == 0) throw InputError("figures: " + file.string() + " holds no mesh");
+  r::HexMesh mesh;
+  mesh.points.resize(static_cast<std::size_t>(grid->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i) {
+    double x[3];
+    grid->GetPoint(i, x);
+    mesh.points[static_cast<std::size_t>(i)] = {x[0], x[1], x[2]};
+  }
+  vtkDataArray* block = grid->GetCellData()->GetArray("block");
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c) {
+    if (grid->GetCellType(c) != VTK_HEXAHEDRON) continue;
+    grid->GetCellPoints(c, ids);
+    std::array<int, 8> h{};
+    for (vtkIdType k = 0; k < 8; ++k) h[static_cast<std::size_t>(k)] = static_cast<int>(ids->GetId(k));
+    mesh.hexes.push_back(h);
+    mesh.block.push_back(block ? static_cast<int>(block->GetTuple1(c)) : 0);
+  }
+  if (mesh.hexes.empty()) throw InputError("figures: " + file.string() + " has no hexahedra");
+  if (displacement) {
+    vtkDataArray* u = grid->GetPointData()->GetArray("displacement");
+    if (!u || u->GetNumberOfComponents() != 3) throw InputError("figures: " + file.string() + " has no displacement");
+    displacement->resize(mesh.points.size());
+    for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i) {
+      const double* d = u->GetTuple3(i);
+      (*displacement)[static_cast<std::size_t>(i)] = {d[0], d[1], d[2]};
+    }
+  }
+  return mesh;
+}
+
+// The blade alone (block 0) when the mesh also holds fluid blocks; the fluid hides the blade in 3-D.
+r::HexMesh blade_only(const r::HexMesh& mesh) {
+  if (std::all_of(mesh.block.begin(), mesh.block.end(), [](int b) { return b == 0; })) return mesh;
+  r::HexMesh out;
+  std::vector<int> map(mesh.points.size(), -1);
+  for (std::size_t e = 0; e < mesh.hexes.size(); ++e) {
+    if (mesh.block[e] != 0) continue;
+    std::array<int, 8> h{};
+    for (std::size_t k = 0; k < 8; ++k) {
+      const auto old = static_cast<std::size_t>(mesh.hexes[e][k]);
+      if (map[old] < 0) {
+        map[old] = static_cast<int>(out.points.size());
+        out.points.push_back(mesh.points[old]);
+      }
+      h[k] = map[old];
+    }
+    out.hexes.push_back(h);
+    out.block.push_back(0);
+  }
+  return out;
+}
+
+void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
+  const r::HexMesh mesh = read_vtu_mesh(run.dir / "mesh.vtu");
+  const r::HexMesh blade = blade_only(mesh);
+  const std::string counts = std::to_string(blade.hexes.size()) + " hexahedra, " + std::to_string(blade.points.size()) +
+                             " nodes (" + run.name + ")";
+  w.figure("fig02_blade_mesh.png", "Rotor blade finite element mesh (cf. Fig. 2)", run.case_hash, [&] {
+    r::MeshViewSpec v;
+    v.width = o.width;
+    v.height = o.height;
+    v.title = "Rotor blade finite element mesh";
+    v.caption = counts;
+    return r::render_mesh(blade, v);
+  });
+  w.figure("fig03_tip_section.png", "Finite element mesh at the blade tip (cf. Fig. 3)", run.case_hash, [&] {
+    const r::SectionView sec = r::tip_section(mesh, 100.0, {{176, 184, 196, 255}, {205, 228, 245, 255}}, 2);
+    r::PlotSpec p = w.plot();
+    p.title = "Finite element mesh at the blade tip";
+    p.x.label = sec.x_name + " [cm]";
+    p.y.label = sec.y_name + " [cm]";
+    p.polygons = sec.polygons;
+    p.equal_aspect = true;
+    p.grid = false;
+    return r::render_plot(p).image;
+  });
+  // The last field dump, coloured by displacement magnitude (the mode shape of a free vibration).
+  if (const fs::path fields = run.dir / "fields"; fs::is_directory(fields)) {
+    std::vector<fs::path> steps;
+    for (const auto& e : fs::directory_iterator(fields))
+      if (e.path().extension() == ".vtu") steps.push_back(e.path());
+    std::sort(steps.begin(), steps.end());
+    if (!steps.empty()) {
+      w.figure("fig02b_displacement.png", "Blade coloured by displacement magnitude, " + steps.back().filename().string(),
+               run.case_hash, [&] {
+                 std::vector<std::array<double, 3>> u;
+                 const r::HexMesh m = read_vtu_mesh(steps.back(), &u);
+                 r::MeshViewSpec v;
+                 v.width = o.width;
+                 v.height = o.height;
+                 v.title = "Displacement magnitude, " + steps.back().stem().string();
+                 v.caption = counts;
+                 v.field_label = "|u| [µm]";
+                 for (const auto& d : u) v.point_field.push_back(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * 1e6);
+                 return r::render_mesh(m, v);
+               });
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const fs::path& out_dir,
+                                        const FigureOptions& options) {
+  if (runs.empty()) throw InputError("figures: no run directories given");
+  if (options.width < 64 || options.height < 64) throw InputError("figures: size must be at least 64x64 px");
+  std::vector<Run> loaded;
+  for (std::size_t i = 0; i < runs.size(); ++i) loaded.push_back(load_run(runs[i], i, options));
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec || !fs::is_directory(out_dir))
+    throw InputError("figures: cannot create output directory " + out_dir.string() + (ec ? ": " + ec.message() : ""));
+
+  Writer w(out_dir, options);
+  const Units u = units_of(options.column);
+  const AnalysisOptions aopt = analysis_options(options);
+
+  // Figs. 2-3: the first run with a mesh.
+  for (const Run& run : loaded)
+    if (run.has_mesh) {
+      draw_mesh_set(w, run, options);
+      break;
+    }
+
+  std::vector<const Run*> vacuum, flow;
+  for (const Run& run : loaded) {
+    if (!run.series) continue;
+    (void)run.series->column(options.column);  // a missing column is an input error, named now
+    (run.medium == Medium::flow ? flow : vacuum).push_back(&run);
+  }
+
+  // Figs. 4-5: vacuum runs grouped by impulse mode, overlaid by speed.
+  std::map<std::string, std::vector<const Run*>> by_impulse;
+  for (const Run* run : vacuum) by_impulse[run->impulse].push_back(run);
+  const std::map<std::string, std::string> overlay_file{
+      {"bending", "fig04_vacuum_bending.png"}, {"torsion", "fig05_vacuum_torsion.png"},
+      {"both", "fig05b_vacuum_bending_torsion.png"}, {"", "fig04_vacuum_response.png"}};
+  const std::map<std::string, std::string> overlay_ref{{"bending", " (cf. Fig. 4)"}, {"torsion", " (cf. Fig. 5)"},
+                                                       {"both", " (cf. Figs. 4-5)"}, {"", " (cf. Figs. 4-5)"}};
+  for (auto& [impulse, group] : by_impulse) {
+    std::stable_sort(group.begin(), group.end(), [](const Run* a, const Run* b) { return a->rpm < b->rpm; });
+    std::string speeds;
+    for (const Run* run : group) speeds += (speeds.empty() ? "" : ", ") + rpm_text(run->rpm);
+    const std::string caption = "Blade tip responses in a vacuum for " + impulse_text(impulse) + ": " + speeds +
+                                overlay_ref.at(impulse);
+    w.figure(overlay_file.at(impulse), caption, group.front()->case_hash,
+             [&, g = group, imp = impulse] { return draw_speed_overlay(w, g, imp, u, options.column); });
+  }
+
+  // Fig. 6: PSD of the fastest vacuum torsion run (else both-impulse, else any).
+  const Run* psd_run = nullptr;
+  for (const char* want : {"torsion", "both", "bending", ""}) {
+    for (const Run* run : vacuum)
+      if (run->impulse == want && (!psd_run || run->rpm > psd_run->rpm)) psd_run = run;
+    if (psd_run) break;
+  }
+  if (psd_run) {
+    const std::string file = "fig06_psd_" + (psd_run->impulse.empty() ? std::string("run") : psd_run->impulse) + "_" +
+                             std::to_string(std::llround(psd_run->rpm)) + "rpm.png";
+    w.figure(file, "Frequency response to " + impulse_text(psd_run->impulse) + " of the blade at " +
+                       rpm_text(psd_run->rpm) + " in vacuum, peaks and filter cutoff (cf. Fig. 6)",
+             psd_run->case_hash, [&] {
+               const ModesReport rep = analyse_modes(*psd_run->series, aopt);
+               return draw_psd(w, *psd_run, rep, u);
+             });
+  }
+
+  // Figs. 7-13: each in-flow run paired with the vacuum run of the same impulse mode and speed (then the nearest
+  // speed). Pairs of the same impulse after the first (e.g. the reduced hourglass damping case) get their own numbers.
+  std::map<std::string, int> seen;
+  for (const Run* fl : flow) {
+    const Run* vac = nullptr;
+    for (const Run* v : vacuum)
+      if (v->impulse == fl->impulse &&
+          (!vac || std::abs(v->rpm - fl->rpm) < std::abs(vac->rpm - fl->rpm) ||
+           (std::abs(v->rpm - fl->rpm) == std::abs(vac->rpm - fl->rpm) && std::isfinite(fl->hourglass_q) &&
+            v->hourglass_q == fl->hourglass_q)))
+        vac = v;
+    if (!vac) {
+      w.skip(fl->dir.string(), "no vacuum run with the " + impulse_text(fl->impulse) + " to pair with");
+      continue;
+    }
+    const int repeat = seen[fl->impulse]++;
+    const std::string imp = fl->impulse;
+    int before_no = 0, after_no = 0;
+    if (imp == "bending") after_no = 7;
+    else if (imp == "torsion") { before_no = 8; after_no = 9; }
+    else { before_no = repeat == 0 ? 10 : 12; after_no = repeat == 0 ? 11 : 13; }
+    const std::string suffix = repeat > 0 && imp != "both" ? "_" + std::to_string(repeat + 1) : "";
+    const std::string tag = (imp.empty() ? std::string("impulse") : imp) + suffix;
+    std::string extra;
+    if (std::isfinite(fl->hourglass_q)) extra = ", Q_hg = " + fmt("%.3g", fl->hourglass_q);
+    if (before_no) {
+      const std::string cap = "Tip leading-edge displacement for " + impulse_text(imp) + extra +
+                              " before filtering (cf. Fig. " + std::to_string(before_no) + ")";
+      w.figure(fmt("fig%02.0f_", before_no) + tag + "_before_filtering.png", cap, fl->case_hash,
+               [&] { return draw_pair_raw(w, *vac, *fl, u, options.column, cap.substr(0, cap.find(" (cf."))); });
+    }
+    std::optional<DampingReport> rep;
+    const auto analysed = [&]() -> const DampingReport& {
+      if (!rep) rep = analyse_damping(*vac->series, *fl->series, aopt);
+      return *rep;
+    };
+    std::vector<std::size_t> shown;
+    try {
+      shown = modes_to_show(analysed().modes.size(), imp);
+    } catch (const AnalysisError& e) {
+      w.skip(fmt("fig%02.0f_", after_no) + tag + ".png", e.what());
+      continue;
+    }
+    for (std::size_t k : shown) {
+      const DampingReport& d = analysed();
+      const std::string mode = mode_name(k, d.modes.size(), imp);
+      const bool single = shown.size() == 1 && (imp == "bending" || imp == "torsion");
+      const std::string cap = "Tip LE displacement for " + impulse_text(imp) + extra + ", " + mode + " mode" +
+                              (imp == "bending" ? "" : " after filtering") + ": ζ_a = " +
+                              fmt("%.4g", d.modes[k].zeta_aero) + " (cf. Fig. " + std::to_string(after_no) + ")";
+      const std::string file = fmt("fig%02.0f_", after_no) + tag + (single ? "" : "_" + mode) +
+                               (imp == "bending" ? "_envelope_fit" : "_filtered") + ".png";
+      w.figure(file, cap, fl->case_hash,
+               [&] { return draw_pair_mode(w, *vac, *fl, d, k, u, cap.substr(0, cap.find(" (cf."))); });
+    }
+  }
+
+  std::vector<FigureRecord>& records = w.records();
   std::ofstream index(out_dir / "index.md");
-  if (!index) throw std::runtime_error("write_figures: cannot write " + (out_dir / "index.md").string());
-  index << "# Figures\n\n(no figures drawn yet)\n";
-  return {};
+  if (!index) throw InputError("figures: cannot write " + (out_dir / "index.md").string());
+  index << "# Figures\n\nDrawn by tamale-post " << tamale::kVersion << " from:\n\n";
+  for (const Run& run : loaded)
+    index << "- `" << run.dir.string() << "`: " << (run.medium == Medium::flow ? "in flow" : "vacuum") << ", "
+          << rpm_text(run.rpm) << ", " << impulse_text(run.impulse) << (run.has_mesh ? ", mesh" : "") << "\n";
+  index << "\n| file | figure | time [s] |\n|---|---|---|\n";
+  for (const auto& rec : records) index << "| [" << rec.file << "](" << rec.file << ") | " << rec.caption << " | "
+                                        << fmt("%.2f", rec.seconds) << " |\n";
+  if (!w.skipped().empty()) {
+    index << "\nNot drawn:\n\n";
+    for (const auto& s : w.skipped()) index << "- " << s << "\n";
+  }
+  if (!index) throw InputError("figures: writing " + (out_dir / "index.md").string() + " failed");
+  if (records.empty()) {
+    std::string why;
+    for (const auto& s : w.skipped()) why += "; " + s;
+    throw AnalysisError("figures: nothing could be drawn" + why);
+  }
+  return records;
 }
 
 }  // namespace tamale::post

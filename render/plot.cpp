@@ -501,7 +501,14 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   }
   font.draw(img, spec.x.label, L.label_px, 0.5 * (B.left + B.right), spec.height - pad, ink, Anchor::bottom_center);
   font.draw(img, spec.y.label, L.label_px, pad, 0.5 * (B.top + B.bottom), ink, Anchor::top_center, true);
-  if (!spec.title.empty()) font.draw(img, spec.title, L.title_px, 0.5 * (B.left + B.right), pad, ink, Anchor::top_center);
+  if (!spec.title.empty()) {
+    // A long title shrinks to fit the image width rather than running off it.
+    int px = L.title_px;
+    while (px > 10 && font.measure(spec.title, px).width > spec.width - 2 * pad) --px;
+    const double cx = std::clamp(0.5 * (B.left + B.right), pad + font.measure(spec.title, px).width / 2.0,
+                                 spec.width - pad - font.measure(spec.title, px).width / 2.0);
+    font.draw(img, spec.title, px, cx, pad + (L.title_px - px) / 2.0, ink, Anchor::top_center);
+  }
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const double y = legend.top + pad / 2.0 + row_h * (static_cast<double>(i) + 0.5);
     font.draw(img, entries[i]->label, L.legend_px, legend.left + pad + sample_w, y, ink, Anchor::middle_left);
