@@ -27,8 +27,8 @@ struct MeshViewSpec {
   std::string caption;                        ///< small text at the bottom left (e.g. element count)
   std::vector<double> point_field;            ///< per point; empty = plain shaded faces coloured by block
   std::string field_label;                    ///< colour-bar label, with units
-  double azimuth_deg = 30;                    ///< camera turn about the span axis from the thickness normal
-  double elevation_deg = 20;                  ///< camera tilt toward the tip
+  double azimuth_deg = 40;                    ///< camera turn about the span axis from the thickness normal
+  double elevation_deg = 25;                  ///< camera tilt toward the tip
   bool edges = true;                          ///< element edges on the boundary faces
   std::filesystem::path font = default_font_path();
   int supersample = 3;

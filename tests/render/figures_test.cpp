@@ -132,12 +132,14 @@ TEST(Figures, MeshRunGivesFigs2And3) {
   const fs::path runs = scratch("mesh");
   SyntheticRun r = vacuum_run(20000, "bending");
   r.mesh = true;
+  r.fields = true;
   write_synthetic_run(runs / "blade", r);
   const fs::path out = out_dir("mesh");
   const auto recs = tamale::post::write_figures({runs / "blade"}, out, options_for_test());
-  ASSERT_GE(recs.size(), 2u);
+  ASSERT_GE(recs.size(), 3u);
   EXPECT_EQ(recs[0].file, "fig02_blade_mesh.png");
   EXPECT_EQ(recs[1].file, "fig03_tip_section.png");
+  EXPECT_EQ(recs[2].file, "fig02b_displacement.png");
 }
 
 TEST(Figures, SameRunsGiveSameBytes) {

@@ -3,6 +3,8 @@
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkDoubleArray.h>
+#include <vtkPointData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPoints.h>
@@ -24,7 +26,8 @@ double damped(const ModeSignal& m, double t) {
   return m.amplitude_m * std::exp(-m.zeta * w * t) * std::sin(w * std::sqrt(1 - m.zeta * m.zeta) * t);
 }
 
-void write_blade_mesh(const std::filesystem::path& file) {
+// The blade mesh; with_displacement adds point data "displacement" shaped like eq. (20), 1 - cos(y pi / 2), y the span.
+void write_blade_mesh(const std::filesystem::path& file, bool with_displacement) {
   const int nc = 14, nt = 2, ns = 19;  // chord, thickness, span elements: 532 like the paper's blade
   const double r_hub = 0.10, r_tip = 0.20;
   vtkNew<vtkPoints> points;
@@ -56,6 +59,19 @@ void write_blade_mesh(const std::filesystem::path& file) {
         block->InsertNextValue(0);
       }
   grid->GetCellData()->AddArray(block);
+  if (with_displacement) {
+    vtkNew<vtkDoubleArray> u;
+    u->SetName("displacement");
+    u->SetNumberOfComponents(3);
+    for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i) {
+      double p[3];
+      points->GetPoint(i, p);
+      const double y = (std::hypot(p[0], p[1]) - r_hub) / (r_tip - r_hub);
+      const double w = 3.5e-4 * (1 - std::cos(y * std::numbers::pi / 2));
+      u->InsertNextTuple3(0, w * 0.8, w * 0.6);
+    }
+    grid->GetPointData()->AddArray(u);
+  }
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetFileName(file.c_str());
   writer->SetInputData(grid);
@@ -84,7 +100,11 @@ void write_synthetic_run(const std::filesystem::path& dir, const SyntheticRun& r
   }
   std::ofstream(dir / "run.json") << "{\"version\": \"synthetic\", \"case_sha256\": \"0123456789abcdef\", \"rotor\": {\"rpm\": "
                                   << run.rpm << "}}\n";
-  if (run.mesh) write_blade_mesh(dir / "mesh.vtu");
+  if (run.mesh) write_blade_mesh(dir / "mesh.vtu", false);
+  if (run.fields) {
+    std::filesystem::create_directories(dir / "fields");
+    write_blade_mesh(dir / "fields" / "step_000100.vtu", true);
+  }
 }
 
 }  // namespace tamale::test

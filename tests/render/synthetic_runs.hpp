@@ -23,9 +23,10 @@ struct SyntheticRun {
   double duration_s = 0.01;
   double dt_s = 2e-6;
   bool mesh = false;
+  bool fields = false;              ///< also fields/step_000100.vtu with a first-bending displacement shape
 };
 
-/// Writes dir/history.csv, dir/run.json and (if run.mesh) dir/mesh.vtu.
+/// Writes dir/history.csv, dir/run.json and (if run.mesh) dir/mesh.vtu, (if run.fields) a field dump.
 void write_synthetic_run(const std::filesystem::path& dir, const SyntheticRun& run);
 
 }  // namespace tamale::test
