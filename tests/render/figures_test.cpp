@@ -15,6 +15,17 @@
 namespace fs = std::filesystem;
 using tamale::test::SyntheticRun;
 
+// Each test process removes its scratch directory when it ends.
+namespace {
+struct ScratchCleanup : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_figures_test_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace
+
 namespace {
 
 fs::path scratch(const std::string& name) {

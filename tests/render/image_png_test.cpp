@@ -15,6 +15,17 @@
 namespace fs = std::filesystem;
 using namespace tamale::render;
 
+// Each test process removes its scratch directory when it ends.
+namespace {
+struct ScratchCleanup : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_render_test_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace
+
 namespace {
 fs::path temp_dir() {
   fs::path d = fs::temp_directory_path() / ("tamale_render_test_" + std::to_string(::getpid()));

@@ -12,6 +12,17 @@
 namespace fs = std::filesystem;
 using namespace tamale::render;
 
+// Each test process removes its scratch directory when it ends.
+namespace {
+struct ScratchCleanup : ::testing::Environment {
+  void TearDown() override {
+    std::error_code ec;
+    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_plot_test_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+}  // namespace
+
 namespace {
 bool is_background(Rgba c) { return c.r > 250 && c.g > 250 && c.b > 250; }
 bool is_dark(Rgba c) { return c.r < 100 && c.g < 100 && c.b < 100; }
