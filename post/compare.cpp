@@ -1,0 +1,114 @@
+// tamale-post compare: B against A (the reference). History columns are compared relative to the column's largest
+// |value| rather than pointwise, because a pointwise relative test fails at every zero crossing of an oscillation;
+// `step` and `dt` are bookkeeping of the time integrator, not results, and are skipped.
+#include "post/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "post/error.hpp"
+
+namespace tamale::post {
+
+bool CompareReport::ok() const {
+  return problems.empty() && std::all_of(checked.begin(), checked.end(), [](const auto& d) { return d.ok(); });
+}
+
+namespace {
+
+void compare_histories(const Series& a, const Series& b, const CompareOptions& o, CompareReport& r) {
+  const bool same_grid = a.size() == b.size() && std::abs(a.dt - b.dt) <= 1e-9 * a.dt &&
+                         std::abs(a.t.front() - b.t.front()) <= 1e-9 * a.dt;
+  std::vector<std::size_t> rows;  // rows of A inside B's time span
+  std::vector<double> at;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a.t[i] >= b.t.front() && a.t[i] <= b.t.back()) {
+      rows.push_back(i);
+      at.push_back(a.t[i]);
+    }
+  if (!same_grid) {
+    r.notes.push_back("time grids differ (A: " + std::to_string(a.size()) + " samples, dt " + std::to_string(a.dt) +
+                      " s; B: " + std::to_string(b.size()) + " samples, dt " + std::to_string(b.dt) +
+                      " s): B interpolated onto A's t over their overlap");
+    if (at.size() < a.size() * 9 / 10)
+      r.problems.push_back("B covers only " + std::to_string(at.size()) + " of A's " + std::to_string(a.size()) +
+                           " samples");
+  }
+  if (at.size() < 2) return;
+  for (std::size_t k = 0; k < a.names.size(); ++k) {
+    const auto& name = a.names[k];
+    if (name == "step" || name == "dt") continue;
+    if (!b.has_column(name)) {
+      r.problems.push_back("column '" + name + "' missing in B");
+      continue;
+    }
+    const auto& xa = a.columns[k];
+    const auto xb = same_grid ? b.column(name) : spline_resample(b.t, b.column(name), at);
+    double scale = 0, worst = 0, worst_a = 0, worst_b = 0;
+    for (std::size_t j = 0; j < rows.size(); ++j) {
+      const double va = xa[rows[j]], vb = xb[same_grid ? rows[j] : j];
+      scale = std::max(scale, std::abs(va));
+      if (std::abs(va - vb) >= worst) {
+        worst = std::abs(va - vb);
+        worst_a = va;
+        worst_b = vb;
+      }
+    }
+    r.checked.push_back({"history " + name + " (largest difference over t)", worst_a, worst_b, worst,
+                         o.atol + o.rtol * scale});
+  }
+  for (const auto& name : b.names)
+    if (!a.has_column(name) && name != "step" && name != "dt") r.notes.push_back("column '" + name + "' only in B");
+}
+
+void compare_modes(const Series& a, const Series& b, const CompareOptions& o, CompareReport& r) {
+  std::optional<ModesReport> ma, mb;
+  std::string error_a, error_b;
+  try {
+    ma = analyse_modes(a, o.analysis);
+  } catch (const AnalysisError& e) {
+    error_a = e.what();
+  }
+  try {
+    mb = analyse_modes(b, o.analysis);
+  } catch (const AnalysisError& e) {
+    error_b = e.what();
+  }
+  if (!ma && !mb) {
+    r.notes.push_back("no modal analysis on either run (" + error_a + ")");
+    return;
+  }
+  if (!ma || !mb) {
+    r.problems.push_back("modal analysis failed on " + std::string(ma ? "B: " + error_b : "A: " + error_a));
+    return;
+  }
+  if (ma->modes.size() != mb->modes.size())
+    r.problems.push_back("A has " + std::to_string(ma->modes.size()) + " modes, B has " +
+                         std::to_string(mb->modes.size()));
+  const std::size_t n = std::min(ma->modes.size(), mb->modes.size());
+  for (std::size_t m = 0; m < n; ++m) {
+    const auto& x = ma->modes[m];
+    const auto& y = mb->modes[m];
+    const auto add = [&](const std::string& what, double va, double vb) {
+      r.checked.push_back({x.name + " " + what, va, vb, std::abs(va - vb), o.atol + o.rtol * std::abs(va)});
+    };
+    add("frequency [Hz]", x.frequency.frequency_hz, y.frequency.frequency_hz);
+    add("zeta (envelope)", x.fit.zeta, y.fit.zeta);
+    add("zeta (matrix pencil)", x.alt.zeta, y.alt.zeta);
+    add("amplitude", x.fit.amplitude, y.fit.amplitude);
+  }
+}
+
+}  // namespace
+
+CompareReport compare_runs(const Series& a, const Series& b, const CompareOptions& options) {
+  CompareReport r;
+  r.a = a.source.string();
+  r.b = b.source.string();
+  if (options.histories) compare_histories(a, b, options, r);
+  if (options.modes) compare_modes(a, b, options, r);
+  return r;
+}
+
+}  // namespace tamale::post

@@ -13,7 +13,7 @@
 
 #include "post/series.hpp"
 
-namespace tamale::post::testing {
+namespace tamale::post::synthetic {
 
 struct SyntheticMode {
   double frequency_hz;  ///< natural (undamped) frequency f_n
@@ -65,7 +65,7 @@ struct SyntheticSignal {
   [[nodiscard]] std::string csv(const std::vector<double>& t) const {
     const auto x = values(t);
     std::ostringstream out;
-    out.precision(17);
+    out.precision(10);
     out << "# tamale history v1\n# case: synthetic\n# rpm: 20000\n# sample_interval_s: " << dt << "\n";
     out << "t,step,tip_le_normal,tip_te_normal\n";
     for (std::size_t i = 0; i < t.size(); ++i) out << t[i] << ',' << i << ',' << x[i] << ',' << -0.5 * x[i] << '\n';
@@ -82,4 +82,4 @@ inline SyntheticSignal two_mode_signal(double zeta_bending = 0.002, double zeta_
   return s;
 }
 
-}  // namespace tamale::post::testing
+}  // namespace tamale::post::synthetic

@@ -1,0 +1,96 @@
+// The issue's known-answer tests: a two-mode solver-like history (1310 Hz zeta 0.002 + 2670 Hz zeta 0.02, 2 us,
+// 20 ms, offset and noise) through the whole chain, and a vacuum/in-flow pair through the two-pass fit (eq. 22).
+// Each test prints its measured errors: `build-post/tests/tamale_post_verification --gtest_filter='Damping*'`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "post/damping.hpp"
+#include "post/error.hpp"
+#include "tests/post/synthetic.hpp"
+
+using namespace tamale::post;
+
+namespace {
+double damped_hz(const synthetic::SyntheticMode& m) { return m.frequency_hz * std::sqrt(1 - m.zeta * m.zeta); }
+double percent(double value, double exact) { return 100 * (value / exact - 1); }
+}  // namespace
+
+TEST(Damping, TwoModeSignalFrequenciesAndZetaBothEstimators) {
+  for (const std::uint32_t seed : {1U, 2U, 3U}) {
+    const auto sig = synthetic::two_mode_signal(0.002, 0.02, seed);
+    AnalysisOptions options;
+    options.names = {"bending", "torsion"};
+    const auto r = analyse_modes(sig.series(), options);
+    ASSERT_EQ(r.modes.size(), 2U);
+    for (std::size_t m = 0; m < 2; ++m) {
+      const auto& mode = r.modes[m];
+      const auto& truth = sig.modes[m];
+      const double f_err = percent(mode.frequency.frequency_hz, damped_hz(truth));
+      const double z_err = percent(mode.fit.zeta, truth.zeta), alt_err = percent(mode.alt.zeta, truth.zeta);
+      std::printf("seed %u %-8s f %.3f Hz (%+.4f %%)  zeta envelope %.6f (%+.3f %%) +- %.2g  matrix pencil %.6f "
+                  "(%+.3f %%) +- %.2g\n",
+                  seed, mode.name.c_str(), mode.frequency.frequency_hz, f_err, mode.fit.zeta, z_err,
+                  mode.fit.zeta_std, mode.alt.zeta, alt_err, mode.alt.zeta_std);
+      EXPECT_LT(std::abs(f_err), 0.1) << mode.name;     // the issue: frequencies to 0.1 %
+      EXPECT_LT(std::abs(z_err), 3.0) << mode.name;     // the paper's method: a few %
+      EXPECT_LT(std::abs(alt_err), 1.0) << mode.name;   // the matrix pencil: better
+      EXPECT_GE(mode.fit_extrema.size(), 15U);
+    }
+    // Bending, the weakly damped mode, is where the filter's leakage biases the envelope most; the pencil avoids it.
+    EXPECT_LT(std::abs(percent(r.modes[0].alt.zeta, 0.002)), std::abs(percent(r.modes[0].fit.zeta, 0.002)));
+  }
+}
+
+TEST(Damping, TwoPassFitGivesAerodynamicDamping) {
+  // zeta_v and zeta_tot near the paper's Table 4; the same impulse, so the same initial amplitudes.
+  const auto vacuum = synthetic::two_mode_signal(0.002, 0.021, 11);
+  const auto flow = synthetic::two_mode_signal(0.0033, 0.0253, 12);
+  const auto r = analyse_damping(vacuum.series(), flow.series());
+  ASSERT_EQ(r.modes.size(), 2U);
+  const double exact[2] = {0.0013, 0.0043};
+  for (std::size_t m = 0; m < 2; ++m) {
+    const auto& d = r.modes[m];
+    std::printf("%s zeta_v %.6f zeta_tot %.6f zeta_a %.6f (%+.2f %%) +- %.2g | pencil zeta_a %.6f (%+.2f %%) | "
+                "A fixed %.4g\n",
+                d.name.c_str(), d.vacuum_fixed.zeta, d.flow_fixed.zeta, d.zeta_aero, percent(d.zeta_aero, exact[m]),
+                d.zeta_aero_std, d.zeta_aero_alt, percent(d.zeta_aero_alt, exact[m]), d.amplitude_fixed);
+    EXPECT_NEAR(d.zeta_aero, exact[m], 0.05 * exact[m]);      // stated tolerance: 5 % of zeta_a
+    EXPECT_NEAR(d.zeta_aero_alt, exact[m], 0.05 * exact[m]);
+    EXPECT_NEAR(d.amplitude_fixed, vacuum.modes[m].amplitude, 0.01 * vacuum.modes[m].amplitude);
+    EXPECT_DOUBLE_EQ(d.zeta_aero, d.flow_fixed.zeta - d.vacuum_fixed.zeta);  // eq. (22)
+  }
+}
+
+TEST(Damping, FailuresSayWhy) {
+  auto sig = synthetic::two_mode_signal();
+  Series s = sig.series();
+  AnalysisOptions outside;
+  outside.fit_windows["2"] = {0.001, 0.5};
+  try {
+    (void)analyse_modes(s, outside);
+    FAIL();
+  } catch (const AnalysisError& e) {
+    EXPECT_NE(std::string(e.what()).find("mode2 fit window 0.001:0.5 s outside the signal"), std::string::npos);
+  }
+  AnalysisOptions tiny;
+  tiny.fit_windows["mode1"] = {0.001, 0.0012};
+  try {
+    (void)analyse_modes(s, tiny);
+    FAIL();
+  } catch (const AnalysisError& e) {
+    EXPECT_NE(std::string(e.what()).find("too few extrema"), std::string::npos);
+  }
+  std::fill(s.columns[0].begin(), s.columns[0].end(), 1e-4);
+  EXPECT_THROW((void)analyse_modes(s), AnalysisError);  // no peak in a constant signal
+}
+
+TEST(Damping, WarnsBelowFifteenExtrema) {
+  AnalysisOptions options;
+  options.fit_windows["1"] = {0.001, 0.004};
+  const auto r = analyse_modes(synthetic::two_mode_signal().series(), options);
+  bool warned = false;
+  for (const auto& w : r.modes[0].warnings) warned |= w.find("extrema in the fit window") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
