@@ -1,0 +1,3 @@
+# Benchmarks (run by scripts/bench, never by ctest).
+add_executable(tamale-bench bench_structure.cpp)
+target_link_libraries(tamale-bench PRIVATE tamale::solver CLI11::CLI11 tamale::warnings)

@@ -1,0 +1,83 @@
+// Structural Lagrange-step throughput: ns per element per step at 1 and 2 threads, on a ~30,000-element box
+// (the size of the speed goal) and on the reference blade. Prints a table; --json FILE writes
+// {"structure": {"elements": N, "ns_per_element_step": {"1": x, "2": y}}, "blade": {...}}.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "solver/io/config.hpp"
+#include "solver/lagrange/lagrange_step.hpp"
+#include "solver/mesh/generators.hpp"
+
+using namespace tamale;
+
+namespace {
+
+// Times `steps` Lagrange steps after a warm-up, with a small initial velocity field so every kernel does real work.
+double ns_per_element_step(const HexMesh& mesh, int threads, int steps, HourglassKind hg) {
+  omp_set_num_threads(threads);
+  StructureConfig sc;
+  sc.material = {206e9, 0.28, 7830};
+  sc.hourglass = hg;
+  std::vector<SolidBlock> blocks(1);
+  blocks[0].name = "solid";
+  blocks[0].material = LinearElastic::from_engineering(206e9, 0.28, 7830);
+  blocks[0].hourglass = hg;
+  for (Index e = 0; e < mesh.num_elements(); ++e) blocks[0].elements.push_back(e);
+  LagrangeSolver s(mesh, std::move(blocks), 2094.0);
+  auto& n = s.nodes();
+  for (Index i = 0; i < n.size(); ++i) {
+    n.cur.vx[i] = 1e-3 * std::sin(3.0 * n.cur.y[i] / 0.01);
+    n.cur.vz[i] = 1e-3 * std::cos(2.0 * n.cur.x[i] / 0.01);
+  }
+  const double dt = 0.5 * s.stable_dt();
+  for (int k = 0; k < 20; ++k) s.advance(dt, dt, 0.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) s.advance(dt, dt, 0.0);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 1e9 * wall / (static_cast<double>(steps) * mesh.num_elements());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tamale structural step benchmark"};
+  std::string json_path;
+  int steps = 200;
+  app.add_option("--json", json_path, "write the results as JSON to this file");
+  app.add_option("--steps", steps, "timed steps per measurement")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  const HexMesh box = generate_box(40, 30, 25, 0.04, 0.03, 0.025);
+  BladeConfig blade;
+  blade.hub_radius = 0.117;
+  blade.tip_radius = 0.150;
+  blade.chord_hub = blade.chord_tip = 0.03;
+  blade.stagger_hub_deg = 35;
+  blade.stagger_tip_deg = 58;
+  blade.thickness_hub = 0.0025;
+  blade.thickness_tip = 0.0012;
+  blade.edge_thickness_ratio = 0.3;
+  const HexMesh bl = generate_blade(blade, MeshConfig{});
+  nlohmann::json out;
+  const int max_threads = omp_get_num_procs();
+  std::printf("| mesh | elements | hourglass | threads | ns / element / step |\n|---|---|---|---|---|\n");
+  for (const auto& [name, mesh, nsteps] :
+       {std::tuple<const char*, const HexMesh*, int>{"structure", &box, steps}, {"blade", &bl, steps * 20}}) {
+    out[name]["elements"] = mesh->num_elements();
+    for (int th = 1; th <= std::max(2, max_threads) && th <= 2; ++th) {
+      const double v = ns_per_element_step(*mesh, th, nsteps, HourglassKind::Viscous);
+      out[name]["ns_per_element_step"][std::to_string(th)] = v;
+      std::printf("| %s | %d | viscous | %d | %.1f |\n", name, mesh->num_elements(), th, v);
+    }
+  }
+  const double vs = ns_per_element_step(box, 1, steps, HourglassKind::Stiffness);
+  out["structure"]["ns_per_element_step_stiffness_1"] = vs;
+  std::printf("| structure | %d | stiffness | 1 | %.1f |\n", box.num_elements(), vs);
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  return 0;
+}

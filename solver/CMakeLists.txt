@@ -1,0 +1,26 @@
+# solver/: the numerics library (no VTK), the I/O library (VTK, toml++, JSON) and the `tamale` CLI.
+add_library(tamale_solver
+  mesh/hex_mesh.cpp
+  mesh/coloring.cpp
+  mesh/generators.cpp
+  lagrange/lagrange_step.cpp
+  io/case_file.cpp
+  io/config.cpp
+  io/atomic_file.cpp
+)
+add_library(tamale::solver ALIAS tamale_solver)
+target_link_libraries(tamale_solver
+  PUBLIC tamale::options OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+  PRIVATE tamale::warnings tomlplusplus::tomlplusplus OpenSSL::Crypto)
+
+add_library(tamale_solver_io
+  io/vtu_io.cpp
+  driver.cpp
+)
+add_library(tamale::solver_io ALIAS tamale_solver_io)
+target_link_libraries(tamale_solver_io
+  PUBLIC tamale::solver
+  PRIVATE tamale::warnings VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+add_executable(tamale app/main.cpp)
+target_link_libraries(tamale PRIVATE tamale::solver_io CLI11::CLI11 tamale::warnings)

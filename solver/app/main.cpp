@@ -1,0 +1,115 @@
+// tamale: the solver's command line (mesh, run, keys). Only this file chooses exit codes:
+// 0 ok, 1 the run failed, 2 bad input or usage.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "solver/core/error.hpp"
+#include "solver/driver.hpp"
+#include "solver/io/case_file.hpp"
+#include "solver/io/config.hpp"
+#include "solver/io/vtu_io.hpp"
+#include "solver/mesh/coloring.hpp"
+#include "tamale_version.hpp"
+
+namespace fs = std::filesystem;
+using namespace tamale;
+
+namespace {
+
+struct Loaded {
+  StudyConfig config;
+  RunProvenance provenance;
+};
+
+Loaded load_case(const std::string& path, const std::vector<std::string>& sets) {
+  CaseReader reader(path, sets);
+  Loaded l;
+  l.config = read_config(reader);
+  reader.finish();
+  l.provenance = {path, reader.sha256(), sets, reader.resolved()};
+  return l;
+}
+
+void print_keys() {
+  CaseReader reader;
+  read_config(reader);
+  reader.finish();
+  std::cout << "| key | type | default | range / choices | unit | meaning |\n|---|---|---|---|---|---|\n";
+  for (const auto& d : reader.docs())
+    std::cout << "| `" << d.key << "` | " << d.type << " | " << d.default_value << " | " << d.range << " | " << d.unit
+              << " | " << d.doc << " |\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tamale: coupled fluid-structure finite-element model of turbomachine blade aeromechanics\n"
+               "(explicit, staggered, single-point hexahedra; Gottfried & Fleeter, TAM-ALE3D)"};
+  app.set_version_flag("--version", std::string("tamale ") + kVersion);
+  app.require_subcommand(1);
+
+  std::string case_file, out;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  int threads = 0;
+
+  auto* mesh_cmd = app.add_subcommand("mesh", "Generate (or read) the case's mesh, print its quality, write it as .vtu");
+  mesh_cmd->add_option("case", case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  mesh_cmd->add_option("-o,--output", out, "output .vtu file")->required();
+  mesh_cmd->add_option("--set", sets, "override a case key: --set section.key=value (repeatable)");
+
+  auto* run_cmd = app.add_subcommand("run", "Run the study: relax under rotation, impulse, march in time, write DIR");
+  run_cmd->add_option("case", case_file, "case file (TOML)")->required()->check(CLI::ExistingFile);
+  run_cmd->add_option("-o,--output", out, "run directory to write (history.csv, run.json, fields/, mesh.vtu)")->required();
+  run_cmd->add_option("--set", sets, "override a case key: --set section.key=value (repeatable), e.g. --set rotor.rpm=10000");
+  run_cmd->add_option("-t,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")->check(CLI::PositiveNumber);
+  run_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+
+  app.add_subcommand("keys", "Print every case-file key with its type, default, range, unit and meaning (Markdown)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (app.got_subcommand("keys")) {
+      print_keys();
+      return 0;
+    }
+    if (threads > 0) omp_set_num_threads(threads);
+    const Loaded l = load_case(case_file, sets);
+    HexMesh mesh = build_study_mesh(l.config, fs::path(case_file).parent_path());
+    if (app.got_subcommand("mesh")) {
+      const MeshQuality q = compute_quality(mesh);
+      const Coloring coloring(mesh, {});
+      std::printf("mesh: %d nodes, %d hexahedra, %d colours\n", mesh.num_nodes(), mesh.num_elements(), coloring.num_colors());
+      std::printf("quality: volume %.4g .. %.4g m^3, min scaled Jacobian %.4f (element %d), max edge aspect ratio %.2f\n",
+                  q.min_volume, q.max_volume, q.min_scaled_jacobian, q.worst_element, q.max_aspect_ratio);
+      for (const auto& [name, ids] : mesh.node_sets) std::printf("node set %-14s %zu nodes\n", name.c_str(), ids.size());
+      for (const auto& [name, f] : mesh.face_sets) std::printf("face set %-14s %zu faces\n", name.c_str(), f.size());
+      if (fs::path(out).has_parent_path()) fs::create_directories(fs::path(out).parent_path());
+      write_vtu(out, mesh, mesh.x, mesh.y, mesh.z, {}, coloring.color_of());
+      std::printf("wrote %s\n", out.c_str());
+      return 0;
+    }
+    BladeStudy study(l.config, std::move(mesh), l.provenance, quiet);
+    const RunSummary r = study.run(out);
+    std::printf("run: %ld steps, dt %.3e .. %.3e s, wall %.2f s -> %s\n", r.steps, r.dt_min, r.dt_max, r.wall_s, out.c_str());
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "tamale: error: %s\n", e.what());
+    return 2;
+  } catch (const SimulationError& e) {
+    std::fprintf(stderr, "tamale: run failed: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tamale: run failed: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,57 @@
+// The one place that knows about OpenMP. Kernels are plain callables over one index; they hold no pragmas.
+// Determinism: colours are visited in order with a barrier between them, and every reduction sums fixed-size chunks
+// in a fixed order, so results are bit-identical for any OMP_NUM_THREADS.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include "solver/core/types.hpp"
+#include "solver/mesh/coloring.hpp"
+
+namespace tamale {
+
+/// Calls body(e) for every element of the colouring; elements of one colour run concurrently.
+template <class Body>
+void for_each_colored_element(const Coloring& coloring, Body&& body) {
+#pragma omp parallel
+  for (int c = 0; c < coloring.num_colors(); ++c) {
+    const Index n = coloring.size(c);
+#pragma omp for schedule(static)
+    for (Index k = 0; k < n; ++k) body(coloring.element(c, k));
+  }
+}
+
+/// Calls body(i) for i in [0, n) concurrently.
+template <class Body>
+void parallel_for(Index n, Body&& body) {
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) body(i);
+}
+
+/// Chunk size of deterministic reductions: independent of the thread count by construction.
+inline constexpr Index kReductionChunk = 2048;
+
+/// Sums N quantities over i in [0, n): body(i, acc) adds into acc[0..N). Each fixed chunk is summed serially, then the
+/// chunk sums are added in chunk order, so the result does not depend on the number of threads.
+/// `scratch` holds the chunk partials; it is resized only when it is too small (keep it resident across steps).
+template <int N, class Body>
+std::array<double, N> deterministic_sum(Index n, std::vector<std::array<double, N>>& scratch, Body&& body) {
+  const Index nchunks = (n + kReductionChunk - 1) / kReductionChunk;
+  if (scratch.size() < static_cast<std::size_t>(nchunks)) scratch.resize(nchunks);
+#pragma omp parallel for schedule(static)
+  for (Index c = 0; c < nchunks; ++c) {
+    std::array<double, N> acc{};
+    const Index end = std::min(n, (c + 1) * kReductionChunk);
+    for (Index i = c * kReductionChunk; i < end; ++i) body(i, acc);
+    scratch[c] = acc;
+  }
+  std::array<double, N> total{};
+  for (Index c = 0; c < nchunks; ++c)
+    for (int k = 0; k < N; ++k) total[k] += scratch[c][k];
+  return total;
+}
+
+}  // namespace tamale

@@ -1,0 +1,380 @@
+// BladeStudy: dynamic relaxation, impulse phase, run-directory output.
+#include "solver/driver.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "solver/core/error.hpp"
+#include "solver/core/log.hpp"
+#include "solver/io/atomic_file.hpp"
+#include "solver/io/vtu_io.hpp"
+#include "solver/mesh/generators.hpp"
+#include "solver/time/time_step.hpp"
+#include "tamale_version.hpp"
+
+namespace tamale {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Mid-surface node count of the default 19 × 14 mesh: the force per node of eqs. (20)-(21) is f on that mesh.
+constexpr double kDefaultMidNodes = 20.0 * 15.0;
+
+Index single_node(const HexMesh& mesh, const std::string& name) {
+  const auto& s = mesh.node_set(name);
+  if (s.size() != 1)
+    throw InputError("mesh node set '" + name + "' must hold exactly one node (it has " + std::to_string(s.size()) + ")");
+  return s.front();
+}
+
+// Fraction of the load interval [t − ½Δt^{n−1}, t + ½Δt^n] of level n that lies inside the impulse [0, T]: weighting
+// the force this way delivers exactly f·T whatever the time steps.
+double impulse_weight(double t, double dt_prev, double dt, double duration) {
+  const double a = t - 0.5 * dt_prev, b = t + 0.5 * dt;
+  const double overlap = std::max(0.0, std::min(b, duration) - std::max(a, 0.0));
+  return b > a ? overlap / (b - a) : 0.0;
+}
+
+std::string csv_number(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+}  // namespace
+
+HexMesh build_study_mesh(const StudyConfig& c, const fs::path& case_dir) {
+  if (!c.mesh.file.empty()) {
+    fs::path p = c.mesh.file;
+    if (p.is_relative()) p = case_dir / p;
+    return read_vtu(p);
+  }
+  return generate_blade(c.blade, c.mesh);
+}
+
+std::vector<SolidBlock> make_solid_blocks(const HexMesh& mesh, const StructureConfig& s) {
+  std::vector<SolidBlock> blocks(mesh.block_names.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    blocks[b].name = mesh.block_names[b];
+    blocks[b].material = LinearElastic::from_engineering(s.material.youngs_modulus, s.material.poisson_ratio, s.material.density);
+    blocks[b].hourglass = s.hourglass;
+    blocks[b].hourglass_q = s.hourglass_q;
+    blocks[b].hourglass_orthogonal = s.hourglass_orthogonal;
+    blocks[b].q_linear = s.shock_q_linear;
+    blocks[b].q_quadratic = s.shock_q_quadratic;
+  }
+  for (Index e = 0; e < mesh.num_elements(); ++e) blocks[mesh.block[e]].elements.push_back(e);
+  std::erase_if(blocks, [](const SolidBlock& b) { return b.elements.empty(); });
+  return blocks;
+}
+
+TipProbes TipProbes::from_mesh(const HexMesh& m) {
+  TipProbes p;
+  p.le = single_node(m, "tip_le");
+  p.mid = single_node(m, "tip_mid");
+  p.te = single_node(m, "tip_te");
+  const Vec3 c{m.x[p.te] - m.x[p.le], m.y[p.te] - m.y[p.le], m.z[p.te] - m.z[p.le]};
+  const double r = std::hypot(m.x[p.mid], m.y[p.mid]);
+  const Vec3 er{m.x[p.mid] / r, m.y[p.mid] / r, 0.0};
+  Vec3 n{er[1] * c[2] - er[2] * c[1], er[2] * c[0] - er[0] * c[2], er[0] * c[1] - er[1] * c[0]};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(len > 0)) throw InputError("tip chord is radial or of zero length: cannot define the normal to the tip chord");
+  const Vec3 etheta{-er[1], er[0], 0.0};
+  const double sign = (n[0] * etheta[0] + n[1] * etheta[1]) > 0 ? -1.0 : 1.0;
+  for (double& v : n) v *= sign / len;
+  p.normal = n;
+  return p;
+}
+
+double TipProbes::normal_displacement(const NodeFields& f, Index n) const {
+  return (f.cur.x[n] - f.x0[n]) * normal[0] + (f.cur.y[n] - f.y0[n]) * normal[1] + (f.cur.z[n] - f.z0[n]) * normal[2];
+}
+
+void set_impulse_shape(const HexMesh& mesh, const ImpulseConfig& im, const TipProbes& probes, NodeFields& nodes) {
+  std::fill(nodes.ex.begin(), nodes.ex.end(), 0.0);
+  std::fill(nodes.ey.begin(), nodes.ey.end(), 0.0);
+  std::fill(nodes.ez.begin(), nodes.ez.end(), 0.0);
+  if (im.mode == ImpulseMode::None) return;
+  const auto& mid = mesh.node_set("mid_thickness");
+  auto span = mesh.point_fields.find("span_coordinate");
+  auto chord = mesh.point_fields.find("chord_coordinate");
+  if (span == mesh.point_fields.end() || chord == mesh.point_fields.end())
+    throw InputError("the mesh lacks the point data span_coordinate/chord_coordinate that the impulse of eqs. (20)-(21) needs");
+  const double f = im.force_n * (im.scale_with_mesh ? kDefaultMidNodes / static_cast<double>(mid.size()) : 1.0);
+  for (Index n : mid) {
+    const double y = span->second[n], xi = chord->second[n];
+    const double bend = f * (1.0 - std::cos(y * std::numbers::pi / 2.0));  // eq. (20)
+    double a = 0.0;
+    if (im.mode == ImpulseMode::Bending || im.mode == ImpulseMode::Both) a += bend;
+    if (im.mode == ImpulseMode::Torsion || im.mode == ImpulseMode::Both) a += bend * xi;  // eq. (21)
+    nodes.ex[n] = a * probes.normal[0];
+    nodes.ey[n] = a * probes.normal[1];
+    nodes.ez[n] = a * probes.normal[2];
+  }
+}
+
+BladeStudy::BladeStudy(StudyConfig config, HexMesh mesh, RunProvenance provenance, bool quiet)
+    : config_(std::move(config)), mesh_(std::move(mesh)), provenance_(std::move(provenance)), quiet_(quiet) {
+  probes_ = TipProbes::from_mesh(mesh_);
+  solver_ = std::make_unique<LagrangeSolver>(mesh_, make_solid_blocks(mesh_, config_.structure), config_.rotor.omega());
+  for (Index n : mesh_.node_set("hub")) solver_->nodes().fixed[n] = 7;  // clamped hub (p. 6)
+  set_impulse_shape(mesh_, config_.impulse, probes_, solver_->nodes());
+}
+
+namespace {
+
+/// Field dump of the current state into fields/ (+ the .pvd entry list).
+class FieldWriter {
+ public:
+  FieldWriter(const fs::path& dir, const HexMesh& mesh, const LagrangeSolver& s)
+      : dir_(dir), mesh_(mesh), solver_(s) {
+    fs::create_directories(dir_ / "fields");
+    const Index nn = mesh.num_nodes(), ne = mesh.num_elements();
+    disp_.resize(3 * nn);
+    vel_.resize(3 * nn);
+    stress_.resize(6 * ne);
+    vm_.resize(ne);
+    rho_.resize(ne);
+    color_.assign(ne, -1);
+    for (const auto& b : s.blocks())
+      for (Index e : b.elements) color_[e] = b.coloring.color_of()[e];
+  }
+  void write(const std::string& name, double t, bool index = true) {
+    const NodeFields& n = solver_.nodes();
+    for (Index i = 0; i < mesh_.num_nodes(); ++i) {
+      disp_[3 * i] = n.cur.x[i] - n.x0[i];
+      disp_[3 * i + 1] = n.cur.y[i] - n.y0[i];
+      disp_[3 * i + 2] = n.cur.z[i] - n.z0[i];
+      vel_[3 * i] = n.cur.vx[i];
+      vel_[3 * i + 1] = n.cur.vy[i];
+      vel_[3 * i + 2] = n.cur.vz[i];
+    }
+    const ElementState& s = solver_.elements().cur;
+    for (Index e = 0; e < mesh_.num_elements(); ++e) {
+      const double v[6] = {s.sxx[e], s.syy[e], s.szz[e], s.sxy[e], s.syz[e], s.szx[e]};
+      std::copy(v, v + 6, stress_.begin() + 6 * e);
+      vm_[e] = std::sqrt(0.5 * ((v[0] - v[1]) * (v[0] - v[1]) + (v[1] - v[2]) * (v[1] - v[2]) + (v[2] - v[0]) * (v[2] - v[0])) +
+                         3.0 * (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]));
+      rho_[e] = solver_.elements().mass[e] / s.volume[e];
+    }
+    const std::string rel = "fields/" + name + ".vtu";
+    write_vtu(dir_ / rel, mesh_, n.cur.x, n.cur.y, n.cur.z,
+              {{"displacement", 3, &disp_, true}, {"velocity", 3, &vel_, true}, {"stress", 6, &stress_, false},
+               {"von_mises", 1, &vm_, false}, {"density", 1, &rho_, false}},
+              color_);
+    if (index) entries_.emplace_back(t, rel);
+  }
+  void write_index() const { write_pvd(dir_ / "fields.pvd", entries_); }
+
+ private:
+  fs::path dir_;
+  const HexMesh& mesh_;
+  const LagrangeSolver& solver_;
+  std::vector<double> disp_, vel_, stress_, vm_, rho_;
+  std::vector<int> color_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace
+
+RunSummary BladeStudy::run(const fs::path& out) {
+  fs::create_directories(out);
+  Progress progress(quiet_, config_.output.progress_interval_s);
+  RunSummary summary;
+  summary.dt_min = INFINITY;
+  LagrangeSolver& s = *solver_;
+  const TimeStepController tc{config_.time.cfl, config_.time.dt_max_s, config_.time.growth};
+  FieldWriter fields(out, mesh_, s);
+  {
+    std::vector<int> color(mesh_.num_elements(), -1);
+    for (const auto& b : s.blocks())
+      for (Index e : b.elements) color[e] = b.coloring.color_of()[e];
+    write_vtu(out / "mesh.vtu", mesh_, s.nodes().x0, s.nodes().y0, s.nodes().z0, {}, color);
+  }
+  nlohmann::json relax_json = nlohmann::json::object();
+  nlohmann::json run_json = {{"version", kVersion},
+                             {"status", "running"},
+                             {"case_file", provenance_.case_file},
+                             {"case_sha256", provenance_.case_sha256},
+                             {"overrides", provenance_.overrides},
+                             {"parameters", provenance_.parameters},
+                             {"threads", omp_get_max_threads()},
+                             {"mesh",
+                              {{"nodes", mesh_.num_nodes()},
+                               {"elements", mesh_.num_elements()},
+                               {"blocks", mesh_.block_names},
+                               {"colors", s.blocks().empty() ? 0 : s.blocks().front().coloring.num_colors()}}},
+                             {"tip_normal", probes_.normal}};
+  auto write_run_json = [&](const std::string& status, const std::string& error) {
+    run_json["status"] = status;
+    if (!error.empty()) run_json["error"] = error;
+    run_json["wall_time_s"] = progress.elapsed();
+    run_json["steps"] = summary.steps;
+    run_json["dt_min_s"] = std::isfinite(summary.dt_min) ? summary.dt_min : 0.0;
+    run_json["dt_max_s"] = summary.dt_max;
+    run_json["relax"] = relax_json;
+    write_text_file(out / "run.json", run_json.dump(2) + "\n");
+  };
+  auto fail = [&](const std::string& phase, long step, double t, const std::string& history_tmp) {
+    fields.write("last_good", t, false);
+    if (!history_tmp.empty() && fs::exists(history_tmp)) fs::rename(history_tmp, out / "history.failed.csv");
+    std::ostringstream msg;
+    msg << phase << " step " << step << ", t = " << t << " s: element " << s.failed_element()
+        << " inverted or non-finite (last good state in " << (out / "fields/last_good.vtu").string() << ")";
+    write_run_json("failed", msg.str());
+    throw SimulationError(msg.str());
+  };
+
+  // Dynamic relaxation (p. 6): the blade released under centripetal load, "numerically stopped" (velocities zeroed)
+  // at every kinetic-energy peak until the peaks die away.
+  RelaxReport& rr = summary.relax;
+  if (config_.rotor.rpm > 0 && config_.relax.enabled) {
+    rr.ran = true;
+    std::ofstream rcsv(temp_path(out / "relax.csv"));
+    rcsv << "t,step,energy_kinetic,tip_le_normal\n";
+    double t = 0, dt_prev = 0, last_ke = 0, peak_max = 0;
+    long step = 0;
+    progress.start_phase(0.0);
+    while (t < config_.relax.max_time_s) {
+      const double dt = tc.next(s.stable_dt(), dt_prev, t, config_.relax.max_time_s);
+      if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) fail("relaxation", step, t, "");
+      t += dt;
+      dt_prev = dt;
+      ++step;
+      const double ke = s.last_work().kinetic;
+      if (step % 20 == 0) rcsv << csv_number(t) << ',' << step << ',' << csv_number(ke) << ',' << csv_number(probes_.normal_displacement(s.nodes(), probes_.le)) << '\n';
+      if (ke < last_ke) {  // past a kinetic-energy peak: stop the blade there
+        peak_max = std::max(peak_max, last_ke);
+        ++rr.stops;
+        rr.final_peak_ratio = last_ke / peak_max;
+        s.stop_motion();
+        last_ke = 0;
+        if (rr.stops >= config_.relax.min_stops && rr.final_peak_ratio < config_.relax.tolerance) {
+          rr.converged = true;
+          break;
+        }
+      } else {
+        last_ke = ke;
+      }
+      progress.report("relax", t, config_.relax.max_time_s, step, dt);
+    }
+    rcsv.close();
+    commit_file(out / "relax.csv");
+    rr.steps = step;
+    rr.time_s = t;
+    s.stop_motion();
+    rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
+    rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
+    rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
+    relax_json = {{"converged", rr.converged},     {"stops", rr.stops},
+                  {"steps", rr.steps},             {"time_s", rr.time_s},
+                  {"final_peak_ratio", rr.final_peak_ratio}, {"tolerance", config_.relax.tolerance}};
+    run_json["steady_tip_normal_displacement_m"] = {
+        {"leading_edge", rr.tip_normal_m[0]}, {"midchord", rr.tip_normal_m[1]}, {"trailing_edge", rr.tip_normal_m[2]}};
+    std::ostringstream m;
+    m << "relaxation: " << (rr.converged ? "converged" : "NOT converged") << " after " << rr.stops << " stops, "
+      << rr.steps << " steps, " << rr.time_s * 1e3 << " ms; peak ratio " << rr.final_peak_ratio << "; tip LE normal "
+      << rr.tip_normal_m[0] * 100 << " cm";
+    progress.message(m.str());
+    if (!rr.converged) {
+      write_run_json("failed", m.str());
+      throw SimulationError(m.str() + " (raise relax.max_time_s or relax.tolerance)");
+    }
+  } else {
+    run_json["steady_tip_normal_displacement_m"] = {{"leading_edge", 0.0}, {"midchord", 0.0}, {"trailing_edge", 0.0}};
+  }
+
+  // Impulse phase.
+  const fs::path history_path = out / "history.csv";
+  const std::string history_tmp = temp_path(history_path).string();
+  std::ofstream hist(history_tmp);
+  hist << "# tamale history v1\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
+       << "\n# rpm: " << config_.rotor.rpm << "\n# impulse_mode: " << to_string(config_.impulse.mode)
+       << "\n# hourglass: " << to_string(config_.structure.hourglass) << "\n# hourglass_q: " << config_.structure.hourglass_q
+       << "\n# sample_interval_s: " << config_.output.history_interval_s << "\n";
+  hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"
+          "work_hourglass,work_external,work_body,energy_balance\n";
+  const double ke0 = s.kinetic_energy();
+  double e_int = 0, w_hg = 0, w_ext = 0, w_body = 0, ke = ke0;
+  auto sample = [&](double ts, double t_now, long step, double dt) {
+    // Positions at ts inside the step just taken: x(ts) = x^{n+1} − (t^{n+1} − ts) u^{n+1/2} (exact for eq. 18).
+    const NodeFields& n = s.nodes();
+    const double back = t_now - ts;
+    auto disp = [&](Index i) {
+      return (n.cur.x[i] - back * n.cur.vx[i] - n.x0[i]) * probes_.normal[0] +
+             (n.cur.y[i] - back * n.cur.vy[i] - n.y0[i]) * probes_.normal[1] +
+             (n.cur.z[i] - back * n.cur.vz[i] - n.z0[i]) * probes_.normal[2];
+    };
+    const double strain = s.strain_energy();
+    hist << csv_number(ts) << ',' << step << ',' << csv_number(dt) << ',' << csv_number(disp(probes_.le)) << ','
+         << csv_number(disp(probes_.mid)) << ',' << csv_number(disp(probes_.te)) << ',' << csv_number(ke) << ','
+         << csv_number(e_int) << ',' << csv_number(strain) << ',' << csv_number(w_hg) << ',' << csv_number(w_ext) << ','
+         << csv_number(w_body) << ',' << csv_number(ke - ke0 + e_int + w_hg - w_ext - w_body) << '\n';
+  };
+  const double t_end = config_.time.end_s, dt_hist = config_.output.history_interval_s;
+  const double dt_fields = config_.output.fields_interval_s;
+  double t = 0, dt_prev = 0;
+  long step = 0, next_sample = 1, next_field = 1, last_field_step = 0;
+  sample(0.0, 0.0, 0, 0.0);
+  fields.write("step_000000", 0.0);
+  progress.start_phase(0.0);
+  while (t < t_end) {
+    const double dt = tc.next(s.stable_dt(), dt_prev, t, t_end);
+    const double load = impulse_weight(t, dt_prev, dt, config_.impulse.duration_s);
+    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, load)) {
+      hist.close();
+      fail("impulse phase", step, t, history_tmp);
+    }
+    const StepWork& w = s.last_work();
+    ke = w.kinetic;
+    e_int -= w.stress;
+    w_hg -= w.hourglass;
+    w_ext += w.external;
+    w_body += w.body;
+    const double t_new = t + dt;
+    ++step;
+    summary.dt_min = std::min(summary.dt_min, dt);
+    summary.dt_max = std::max(summary.dt_max, dt);
+    const double eps = 1e-9 * dt;
+    while (next_sample * dt_hist <= t_new + eps) {
+      sample(std::min(next_sample * dt_hist, t_new), t_new, step, dt);
+      ++next_sample;
+    }
+    if (dt_fields > 0 && next_field * dt_fields <= t_new + eps) {
+      std::ostringstream name;
+      name << "step_" << std::setw(6) << std::setfill('0') << step;
+      fields.write(name.str(), t_new);
+      last_field_step = step;
+      while (next_field * dt_fields <= t_new + eps) ++next_field;
+    }
+    t = t_new;
+    dt_prev = dt;
+    progress.report("impulse", t, t_end, step, dt);
+  }
+  progress.report("impulse", t, t_end, step, dt_prev, true);
+  hist.close();
+  if (!hist) throw SimulationError(history_path.string() + ": write failed");
+  commit_file(history_path);
+  if (last_field_step != step) {
+    std::ostringstream name;
+    name << "step_" << std::setw(6) << std::setfill('0') << step;
+    fields.write(name.str(), t);
+  }
+  fields.write_index();
+  summary.steps = step;
+  summary.wall_s = progress.elapsed();
+  run_json["energy"] = {{"kinetic_final", ke}, {"internal_final", e_int}, {"hourglass_work", w_hg},
+                        {"external_work", w_ext}, {"body_work", w_body}, {"balance", ke - ke0 + e_int + w_hg - w_ext - w_body}};
+  run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
+  write_run_json("ok", "");
+  return summary;
+}
+
+}  // namespace tamale

@@ -1,0 +1,48 @@
+// Struct-of-arrays state of the Lagrange step. Nodal positions/velocities and element stresses are double-buffered:
+// a step reads level n from `cur` and writes level n+1 into `next`, then the buffers swap. A step that fails
+// (inverted element, non-finite value) therefore leaves the last good state untouched in `cur`.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "solver/core/types.hpp"
+
+namespace tamale {
+
+struct NodeState {
+  std::vector<double> x, y, z;     ///< position at t^n                 [m]
+  std::vector<double> vx, vy, vz;  ///< velocity at t^{n-1/2}           [m/s]
+  void resize(Index n) {
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz}) v->assign(n, 0.0);
+  }
+};
+
+struct NodeFields {
+  NodeState cur, next;
+  std::vector<double> x0, y0, z0;  ///< undeformed position (displacement reference)   [m]
+  std::vector<double> fx, fy, fz;  ///< stress + shock-viscosity force at t^n, eq. (11) [N]
+  std::vector<double> hx, hy, hz;  ///< hourglass force at t^n, eq. (15)               [N]
+  std::vector<double> ex, ey, ez;  ///< external load shape at unit amplitude          [N]
+  std::vector<double> mass;        ///< lumped nodal mass M' of eq. (11)              [kg]
+  std::vector<std::uint8_t> fixed; ///< bit 0/1/2: velocity component x/y/z held at zero
+  Index size() const { return static_cast<Index>(mass.size()); }
+};
+
+struct ElementState {
+  std::vector<double> sxx, syy, szz, sxy, syz, szx;  ///< Cauchy stress at t^n (deviatoric + pressure) [Pa]
+  std::vector<double> q;                             ///< shock viscosity q^{n-1/2}                   [Pa]
+  std::vector<double> volume;                        ///< V^n                                         [m³]
+  std::vector<double> hourglass;                     ///< 12 per element: stiffness-form hourglass displacement g_ik [m]
+  void resize(Index n) {
+    for (auto* v : {&sxx, &syy, &szz, &sxy, &syz, &szx, &q, &volume}) v->assign(n, 0.0);
+    hourglass.assign(12 * static_cast<std::size_t>(n), 0.0);
+  }
+};
+
+struct ElementFields {
+  ElementState cur, next;
+  std::vector<double> mass;     ///< element mass (constant in the Lagrange step) [kg]
+  std::vector<double> dt_limit; ///< stable time step of each element at t^{n+1}; negative marks a failed element [s]
+};
+
+}  // namespace tamale

@@ -1,0 +1,70 @@
+// The Lagrange step (paper p. 3-5, "Marching Forward in Time"): nodal accelerations from eq. (16), the central
+// difference of eqs. (17)-(18), then the elemental update that also produces the forces of the next level.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "solver/lagrange/fields.hpp"
+#include "solver/lagrange/solid_block.hpp"
+#include "solver/mesh/hex_mesh.hpp"
+
+namespace tamale {
+
+/// Work done on the nodes during one step by each kind of force, Δt^{n-1/2} Σ_I F_I · ½(u^{n-1/2} + u^{n+1/2}) [J],
+/// and the kinetic energy at t^{n+1/2}. The Coriolis force does no work by construction (rotating_frame.hpp).
+struct StepWork {
+  double kinetic = 0, stress = 0, hourglass = 0, external = 0, body = 0;
+};
+
+class LagrangeSolver {
+ public:
+  /// Takes the mesh (positions become the initial state) and its blocks; computes masses, volumes, the forces at
+  /// t^0 and the first stable time step.
+  LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> blocks, double omega);
+
+  /// Advances one step: Δt^{n-1/2} = dt_half, Δt^n = dt. `load` scales the external load shape (NodeFields::ex..).
+  /// Returns false, leaving the state at t^n in `cur`, when an element inverts or a value is non-finite;
+  /// failed_element() names it.
+  bool advance(double dt_half, double dt, double load);
+
+  /// Stable Δt at the current level (minimum over elements, before the CFL factor) [s].
+  double stable_dt() const { return stable_dt_; }
+  Index failed_element() const { return failed_element_; }
+  const StepWork& last_work() const { return work_; }
+
+  /// Sets all velocities to zero (kinetic-energy damping of dynamic relaxation) and recomputes the forces.
+  void stop_motion();
+  /// Sum over elements of ½ σ:C⁻¹:σ V [J].
+  double strain_energy() const;
+  /// Deterministic sum of ½ m |v|² [J].
+  double kinetic_energy() const;
+
+  NodeFields& nodes() { return nodes_; }
+  const NodeFields& nodes() const { return nodes_; }
+  const ElementFields& elements() const { return elems_; }
+  const HexMesh& mesh() const { return mesh_; }
+  const std::vector<SolidBlock>& blocks() const { return blocks_; }
+  double omega() const { return omega_; }
+
+ private:
+  void advance_velocities(double dt_half, double load);
+  void apply_velocity_constraints();
+  void advance_positions(double dt_half, double dt, double load);
+  /// Elemental update at t^{n+1} and the forces of the next step; `update_state` false only computes forces.
+  bool update_elements(double dt, bool update_state);
+
+  const HexMesh& mesh_;
+  std::vector<SolidBlock> blocks_;
+  double omega_;
+  NodeFields nodes_;
+  ElementFields elems_;
+  std::vector<Index> constrained_nodes_;
+  double stable_dt_ = 0;
+  Index failed_element_ = -1;
+  StepWork work_;
+  std::vector<std::array<double, 5>> reduction_scratch_;
+  mutable std::vector<std::array<double, 1>> scalar_scratch_;
+};
+
+}  // namespace tamale
