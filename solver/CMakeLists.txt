@@ -7,6 +7,9 @@ add_library(tamale_solver
   io/case_file.cpp
   io/config.cpp
   io/atomic_file.cpp
+  boundary/periodic.cpp
+  ale/topology.cpp
+  ale/advect.cpp
 )
 add_library(tamale::solver ALIAS tamale_solver)
 target_link_libraries(tamale_solver

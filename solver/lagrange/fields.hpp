@@ -24,6 +24,7 @@ struct NodeFields {
   std::vector<double> hx, hy, hz;  ///< hourglass force at t^n, eq. (15)               [N]
   std::vector<double> ex, ey, ez;  ///< external load shape at unit amplitude          [N]
   std::vector<double> mass;        ///< lumped nodal mass M' of eq. (11)              [kg]
+  std::vector<double> inv_mass;    ///< 1/M' (0 on periodic slave nodes, which copy their master) [1/kg]
   std::vector<std::uint8_t> fixed; ///< bit 0/1/2: velocity component x/y/z held at zero
   Index size() const { return static_cast<Index>(mass.size()); }
 };
@@ -33,8 +34,11 @@ struct ElementState {
   std::vector<double> q;                             ///< shock viscosity q^{n-1/2}                   [Pa]
   std::vector<double> volume;                        ///< V^n                                         [m³]
   std::vector<double> hourglass;                     ///< 12 per element: stiffness-form hourglass displacement g_ik [m]
+                                                     ///< (gas: the eq. 15 force coefficients c_ik of this level [N])
+  std::vector<double> energy;      ///< gas: specific internal energy of the compatible update, at t^{n+1/2} [J/kg]
+  std::vector<double> energy_lag;  ///< gas: pdV extrapolation from t^{n+1/2} to t^n for the pressure     [J/kg]
   void resize(Index n) {
-    for (auto* v : {&sxx, &syy, &szz, &sxy, &syz, &szx, &q, &volume}) v->assign(n, 0.0);
+    for (auto* v : {&sxx, &syy, &szz, &sxy, &syz, &szx, &q, &volume, &energy, &energy_lag}) v->assign(n, 0.0);
     hourglass.assign(12 * static_cast<std::size_t>(n), 0.0);
   }
 };

@@ -5,17 +5,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "solver/boundary/rotating_frame.hpp"
 #include "solver/core/error.hpp"
 #include "solver/core/parallel.hpp"
 #include "solver/element/hex8.hpp"
+#include "solver/ale/relax.hpp"
+#include "solver/lagrange/gas_kernel.hpp"
 #include "solver/lagrange/solid_kernel.hpp"
 
 namespace tamale {
 
-LagrangeSolver::LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> blocks, double omega)
-    : mesh_(mesh), blocks_(std::move(blocks)), omega_(omega) {
+LagrangeSolver::LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> blocks, double omega, FlowSetup flow)
+    : mesh_(mesh), blocks_(std::move(blocks)), omega_(omega), flow_(std::move(flow)) {
   const Index nn = mesh.num_nodes(), ne = mesh.num_elements();
   nodes_.cur.resize(nn);
   nodes_.next.resize(nn);
@@ -41,6 +44,34 @@ LagrangeSolver::LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> bloc
       for (int i = 0; i < 8; ++i) nodes_.mass[n[i]] += 0.125 * elems_.mass[e];
     }
   }
+  nodes_.inv_mass.assign(nn, 0.0);
+  for (Index i = 0; i < nn; ++i) nodes_.inv_mass[i] = nodes_.mass[i] > 0.0 ? 1.0 / nodes_.mass[i] : 0.0;
+  gas_block_of_.assign(ne, -1);
+  if (!flow_.blocks.empty()) {
+    std::vector<Index> gas_elements;
+    for (std::size_t b = 0; b < flow_.blocks.size(); ++b) {
+      GasBlock& g = flow_.blocks[b];
+      if (g.coloring.num_colors() == 0) g.coloring = Coloring(mesh, g.elements);
+      for (Index e : g.elements) {
+        gas_block_of_[e] = static_cast<int>(b);
+        elems_.cur.volume[e] = vol[e];
+        gas_elements.push_back(e);
+      }
+    }
+    FaceTopology topo(mesh, gas_elements, flow_.boundaries.periodic);
+    if (flow_.boundaries.inflow.active()) topo.mark(flow_.boundaries.inflow.faces, FaceGhost::Inflow);
+    if (flow_.boundaries.outflow.active()) topo.mark(flow_.boundaries.outflow.faces, FaceGhost::Outflow);
+    remapper_ = std::make_unique<Remapper>(mesh, flow_.blocks, std::move(topo), flow_.boundaries.periodic, flow_.ale);
+    flow_.boundaries.is_slave.assign(nn, 0);
+    for (Index sl : flow_.boundaries.periodic.slave) flow_.boundaries.is_slave[sl] = 1;
+    xref_ = mesh.x;
+    yref_ = mesh.y;
+    zref_ = mesh.z;
+    xr_ = mesh.x;
+    yr_ = mesh.y;
+    zr_ = mesh.z;
+    return;  // forces and Δt follow in initialize_gas()
+  }
   if (!update_elements(0.0, false))
     throw SimulationError("element " + std::to_string(failed_element_) + " is inverted or degenerate at t = 0");
 }
@@ -52,11 +83,19 @@ void LagrangeSolver::stop_motion() {
   update_elements(0.0, false);
 }
 
+// One time step (paper p. 3, "Marching Forward in Time"): the Lagrange calculation for every element, then, for the
+// gas, the relaxation of the mesh and the advection, and the forces of the next level on the final mesh.
 bool LagrangeSolver::advance(double dt_half, double dt, double load) {
+  dt_half_ = dt_half;
   advance_velocities(dt_half, load);
   apply_velocity_constraints();
   advance_positions(dt_half, dt, load);
   if (!update_elements(dt, true)) return false;
+  if (remapper_) {
+    if (flow_.ale.enabled && !advance_ale()) return false;
+    compute_gas_forces(true);
+    if (!reduce_dt_limits()) return false;
+  }
   std::swap(nodes_.cur, nodes_.next);
   std::swap(elems_.cur, elems_.next);
   return true;
@@ -68,7 +107,7 @@ void LagrangeSolver::advance_velocities(double dt_half, double load) {
   NodeFields& n = nodes_;
   const double omega = omega_;
   parallel_for(n.size(), [&](Index i) noexcept {
-    const double inv_m = 1.0 / n.mass[i];
+    const double inv_m = n.inv_mass[i];
     double bx, by;
     centripetal_acceleration(omega, n.cur.x[i], n.cur.y[i], bx, by);
     const double ax = (n.fx[i] + n.hx[i] + load * n.ex[i]) * inv_m + bx;
@@ -96,6 +135,37 @@ void LagrangeSolver::apply_velocity_constraints() {
     if (f & 2u) nodes_.next.vy[i] = 0.0;
     if (f & 4u) nodes_.next.vz[i] = 0.0;
   }
+  if (remapper_) apply_gas_velocity_constraints(nodes_.cur);
+}
+
+// Gas constraints in the order that keeps each consistent: slip walls, the inflow velocity, then every periodic slave
+// copies its (constrained) master, rotated.
+void LagrangeSolver::apply_gas_velocity_constraints(const NodeState& at) {
+  FlowBoundaries& bc = flow_.boundaries;
+  NodeState& v = nodes_.next;
+  bc.slip.apply_velocity(at.x.data(), at.y.data(), v.vx.data(), v.vy.data(), v.vz.data());
+  const Inflow& in = bc.inflow;
+  if (in.active()) {
+    for (Index n : in.nodes) {
+      if (in.reflective) {
+        v.vx[n] = in.ux[n];
+        v.vy[n] = in.uy[n];
+        v.vz[n] = in.uz[n];
+      } else {  // only the normal velocity is free (non-reflecting)
+        const double d = (v.vx[n] - in.ux[n]) * in.nx[n] + (v.vy[n] - in.uy[n]) * in.ny[n] + (v.vz[n] - in.uz[n]) * in.nz[n];
+        v.vx[n] = in.ux[n] + d * in.nx[n];
+        v.vy[n] = in.uy[n] + d * in.ny[n];
+        v.vz[n] = in.uz[n] + d * in.nz[n];
+      }
+    }
+  }
+  const PeriodicLinks& p = bc.periodic;
+  for (std::size_t k = 0; k < p.slave.size(); ++k) {
+    const Index m = p.master[k], s = p.slave[k];
+    v.vx[s] = p.cos_a[k] * v.vx[m] - p.sin_a[k] * v.vy[m];
+    v.vy[s] = p.sin_a[k] * v.vx[m] + p.cos_a[k] * v.vy[m];
+    v.vz[s] = v.vz[m];
+  }
 }
 
 // Eq. (18): x^{n+1} = x^n + Δt^n u^{n+1/2}; the work of each force over the step and the kinetic energy at t^{n+1/2}
@@ -120,6 +190,16 @@ void LagrangeSolver::advance_positions(double dt_half, double dt, double load) {
     n.hx[i] = n.hy[i] = n.hz[i] = 0.0;
   });
   work_ = {w[0], w[1], w[2], w[3], w[4]};
+  if (remapper_) {  // nodes stay on curved walls; periodic slaves sit exactly on their master's image
+    flow_.boundaries.slip.apply_position(n.next.x.data(), n.next.y.data());
+    const PeriodicLinks& p = flow_.boundaries.periodic;
+    for (std::size_t k = 0; k < p.slave.size(); ++k) {
+      const Index m = p.master[k], s = p.slave[k];
+      n.next.x[s] = p.cos_a[k] * n.next.x[m] - p.sin_a[k] * n.next.y[m] + p.shift[k][0];
+      n.next.y[s] = p.sin_a[k] * n.next.x[m] + p.cos_a[k] * n.next.y[m] + p.shift[k][1];
+      n.next.z[s] = n.next.z[m] + p.shift[k][2];
+    }
+  }
 }
 
 bool LagrangeSolver::update_elements(double dt, bool update_state) {
@@ -139,6 +219,24 @@ bool LagrangeSolver::update_elements(double dt, bool update_state) {
     else
       dispatch_solid_block<false>(d, b, dt);
   }
+  if (remapper_) {
+    if (update_state) {
+      const GasKernelData gd{mesh_.connectivity.data(), at_n.x.data(), at_n.y.data(), at_n.z.data(),
+                             at_n1.x.data(), at_n1.y.data(), at_n1.z.data(), at_n.vx.data(), at_n.vy.data(),
+                             at_n.vz.data(), at_n1.vx.data(), at_n1.vy.data(), at_n1.vz.data(), n.fx.data(),
+                             n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(), &elems_.cur, &out,
+                             elems_.mass.data(), elems_.dt_limit.data()};
+      const double dt_half = dt_half_;
+      for (const auto& b : flow_.blocks)
+        parallel_for(static_cast<Index>(b.elements.size()),
+                     [&](Index k) noexcept { gas_lagrange_element(gd, b, dt_half, dt, b.elements[k]); });
+    }
+    return reduce_dt_limits();  // the gas level is finished by advance_ale() and compute_gas_forces()
+  }
+  return reduce_dt_limits();
+}
+
+bool LagrangeSolver::reduce_dt_limits() {
   // Minimum stable Δt, and the lowest-numbered failed element (both independent of the thread count).
   double dtmin = std::numeric_limits<double>::infinity();
   Index bad = std::numeric_limits<Index>::max();
@@ -155,6 +253,181 @@ bool LagrangeSolver::update_elements(double dt, bool update_state) {
   }
   stable_dt_ = dtmin;
   return true;
+}
+
+// Mesh relaxation, then advection from the Lagrangian to the relaxed mesh (paper p. 5); the remapped state lands in
+// `next`. A failure (an element emptied or inverted by too large a relaxation) leaves `cur` intact.
+bool LagrangeSolver::advance_ale() {
+  NodeState& nx = nodes_.next;
+  const std::vector<Index>& fluid = remapper_->fluid_nodes();
+  relax_positions(fluid, flow_.ale.relax, nx.x.data(), nx.y.data(), nx.z.data(), xref_.data(), yref_.data(),
+                  zref_.data(), xr_.data(), yr_.data(), zr_.data(), flow_.boundaries.periodic);
+  const Inflow& in = flow_.boundaries.inflow;
+  GhostState ghost{in.density, in.energy, in.active() ? in.ux.data() : nullptr, in.active() ? in.uy.data() : nullptr,
+                   in.active() ? in.uz.data() : nullptr};
+  if (!remapper_->remap(nx.x.data(), nx.y.data(), nx.z.data(), xr_.data(), yr_.data(), zr_.data(), elems_.next,
+                        elems_.mass, ghost, nx.vx.data(), nx.vy.data(), nx.vz.data())) {
+    failed_element_ = remapper_->failed_element();
+    return false;
+  }
+  for (Index n : fluid) {
+    nx.x[n] = xr_[n];
+    nx.y[n] = yr_[n];
+    nx.z[n] = zr_[n];
+  }
+  apply_gas_velocity_constraints(nx);
+  remap_report_ = remapper_->finish(nx.vx.data(), nx.vy.data(), nx.vz.data(), elems_.next, elems_.mass, nodes_.mass,
+                                    nodes_.inv_mass);
+  return true;
+}
+
+// Forces of the next level from the gas on its final mesh (eq. 11 with σ = −pI, eq. 15), the inflow/outflow
+// pressure on open faces, and the periodic fold: a slave's force joins its master's (rotated back) and the slave
+// carries none, so the pair accelerates as one node of mass M'_master + M'_slave.
+void LagrangeSolver::compute_gas_forces(bool update_state) {
+  NodeFields& n = nodes_;
+  NodeState& at = update_state ? n.next : n.cur;
+  ElementState& st = update_state ? elems_.next : elems_.cur;
+  const GasKernelData gd{mesh_.connectivity.data(), at.x.data(), at.y.data(), at.z.data(), at.x.data(), at.y.data(),
+                         at.z.data(), at.vx.data(), at.vy.data(), at.vz.data(), at.vx.data(), at.vy.data(),
+                         at.vz.data(), n.fx.data(), n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
+                         &st, &st, elems_.mass.data(), elems_.dt_limit.data()};
+  for (const auto& b : flow_.blocks)
+    for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element(gd, b, e); });
+  // Open boundaries: p_b on the face, ¼ of −p_b A per node (inflow only when non-reflecting: else its velocity is set).
+  FlowBoundaries& bc = flow_.boundaries;
+  auto load_faces = [&](const std::vector<FaceRef>& faces, double p_ref, bool impedance, const std::vector<double>* u_ref,
+                        const Inflow* inflow) {
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      const FaceRef& f = faces[k];
+      const Index* nd = mesh_.element_nodes(f.element);
+      Index q[4];
+      for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
+      const double d1[3] = {at.x[q[2]] - at.x[q[0]], at.y[q[2]] - at.y[q[0]], at.z[q[2]] - at.z[q[0]]};
+      const double d2[3] = {at.x[q[3]] - at.x[q[1]], at.y[q[3]] - at.y[q[1]], at.z[q[3]] - at.z[q[1]]};
+      const double a[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
+                           0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
+      double pb = p_ref;
+      if (impedance) {
+        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        double un = 0, uref = 0;
+        for (int j = 0; j < 4; ++j) {
+          un += 0.25 * (at.vx[q[j]] * a[0] + at.vy[q[j]] * a[1] + at.vz[q[j]] * a[2]) / area;
+          if (inflow)
+            uref += 0.25 * (inflow->ux[q[j]] * a[0] + inflow->uy[q[j]] * a[1] + inflow->uz[q[j]] * a[2]) / area;
+        }
+        if (u_ref) uref = (*u_ref)[k];
+        const Index e = f.element;
+        const double rho = elems_.mass[e] / st.volume[e];
+        const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
+        const double c = flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
+        pb += rho * c * (un - uref);
+      }
+      for (int j = 0; j < 4; ++j) {
+        n.fx[q[j]] -= 0.25 * pb * a[0];
+        n.fy[q[j]] -= 0.25 * pb * a[1];
+        n.fz[q[j]] -= 0.25 * pb * a[2];
+      }
+    }
+  };
+  if (bc.inflow.active() && !bc.inflow.reflective) load_faces(bc.inflow.faces, bc.inflow.pressure, true, nullptr, &bc.inflow);
+  if (bc.outflow.active())
+    load_faces(bc.outflow.faces, bc.outflow.pressure, !bc.outflow.reflective, &bc.outflow.u_ref, nullptr);
+  const PeriodicLinks& p = bc.periodic;
+  for (std::size_t k = 0; k < p.slave.size(); ++k) {
+    const Index m = p.master[k], sl = p.slave[k];
+    const double c = p.cos_a[k], sn = p.sin_a[k];
+    for (auto [fx, fy, fz] : {std::tuple{&n.fx, &n.fy, &n.fz}, std::tuple{&n.hx, &n.hy, &n.hz}}) {
+      (*fx)[m] += c * (*fx)[sl] + sn * (*fy)[sl];
+      (*fy)[m] += -sn * (*fx)[sl] + c * (*fy)[sl];
+      (*fz)[m] += (*fz)[sl];
+      (*fx)[sl] = (*fy)[sl] = (*fz)[sl] = 0.0;
+    }
+  }
+}
+
+void LagrangeSolver::initialize_gas(const std::vector<double>& density, const std::vector<double>& energy,
+                                    const std::vector<double>& vx, const std::vector<double>& vy,
+                                    const std::vector<double>& vz) {
+  if (!remapper_) throw InputError("initialize_gas: the model has no gas blocks");
+  const Index nn = mesh_.num_nodes();
+  if (density.size() != elems_.mass.size() || energy.size() != elems_.mass.size() || vx.size() != static_cast<std::size_t>(nn) ||
+      vy.size() != vx.size() || vz.size() != vx.size())
+    throw InputError("initialize_gas: field sizes do not match the mesh");
+  for (const auto& b : flow_.blocks)
+    for (Index e : b.elements) {
+      if (!(density[e] > 0.0) || !(energy[e] > 0.0))
+        throw InputError("initial gas state: element " + std::to_string(e) + " has density " +
+                         std::to_string(density[e]) + " kg/m^3 and energy " + std::to_string(energy[e]) +
+                         " J/kg (both must be positive)");
+      elems_.mass[e] = density[e] * elems_.cur.volume[e];
+      elems_.cur.energy[e] = elems_.next.energy[e] = energy[e];
+      elems_.cur.energy_lag[e] = 0.0;
+      elems_.cur.q[e] = 0.0;
+      for (int k = 0; k < 12; ++k) elems_.cur.hourglass[12 * static_cast<std::size_t>(e) + k] = 0.0;
+    }
+  nodes_.cur.vx = vx;
+  nodes_.cur.vy = vy;
+  nodes_.cur.vz = vz;
+  nodes_.next.vx = vx;
+  nodes_.next.vy = vy;
+  nodes_.next.vz = vz;
+  // Initial velocities obey the constraints too (slip walls, inflow, periodic copies).
+  apply_gas_velocity_constraints(nodes_.cur);
+  nodes_.cur.vx = nodes_.next.vx;
+  nodes_.cur.vy = nodes_.next.vy;
+  nodes_.cur.vz = nodes_.next.vz;
+  std::vector<double> dual(nn, 0.0);
+  remapper_->compute_dual_mass(elems_.mass, dual);
+  for (Index n : remapper_->fluid_nodes()) {
+    const bool slave = flow_.boundaries.is_slave[n] != 0;
+    nodes_.mass[n] = slave ? 0.0 : dual[n];
+    nodes_.inv_mass[n] = slave ? 0.0 : 1.0 / dual[n];
+  }
+  for (auto* v : {&nodes_.fx, &nodes_.fy, &nodes_.fz, &nodes_.hx, &nodes_.hy, &nodes_.hz}) std::fill(v->begin(), v->end(), 0.0);
+  if (!update_elements(0.0, false))
+    throw SimulationError("element " + std::to_string(failed_element_) + " is inverted or degenerate at t = 0");
+  // Outflow reference velocity of the non-reflecting condition: the initial normal velocity of each face.
+  Outflow& out = flow_.boundaries.outflow;
+  out.u_ref.assign(out.faces.size(), 0.0);
+  const NodeState& c = nodes_.cur;
+  for (std::size_t k = 0; k < out.faces.size(); ++k) {
+    const Index* nd = mesh_.element_nodes(out.faces[k].element);
+    Index q[4];
+    for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[out.faces[k].face][j]];
+    const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
+    const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
+    double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+    const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    for (int j = 0; j < 4; ++j)
+      out.u_ref[k] += 0.25 * (c.vx[q[j]] * a[0] + c.vy[q[j]] * a[1] + c.vz[q[j]] * a[2]) / len;
+  }
+  // Level-0 pressure from the initial state, then the level-0 forces.
+  for (const auto& b : flow_.blocks)
+    for (Index e : b.elements)
+      elems_.cur.sxx[e] = -b.material.pressure(density[e], energy[e]);
+  compute_gas_forces(false);
+  if (!reduce_dt_limits())
+    throw SimulationError("gas element " + std::to_string(failed_element_) + " is degenerate or has p <= 0 at t = 0");
+}
+
+double LagrangeSolver::gas_mass() const {
+  double total = 0.0;
+  for (const auto& b : flow_.blocks)
+    total += deterministic_sum<1>(static_cast<Index>(b.elements.size()), scalar_scratch_,
+                                  [&](Index k, std::array<double, 1>& acc) noexcept { acc[0] += elems_.mass[b.elements[k]]; })[0];
+  return total;
+}
+
+double LagrangeSolver::gas_internal_energy() const {
+  double total = 0.0;
+  for (const auto& b : flow_.blocks)
+    total += deterministic_sum<1>(static_cast<Index>(b.elements.size()), scalar_scratch_,
+                                  [&](Index k, std::array<double, 1>& acc) noexcept {
+                                    const Index e = b.elements[k];
+                                    acc[0] += elems_.mass[e] * elems_.cur.energy[e];
+                                  })[0];
+  return total;
 }
 
 double LagrangeSolver::strain_energy() const {

@@ -5,7 +5,12 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
+#include "solver/ale/advect.hpp"
+#include "solver/boundary/inflow_outflow.hpp"
 #include "solver/lagrange/fields.hpp"
+#include "solver/lagrange/gas_block.hpp"
 #include "solver/lagrange/solid_block.hpp"
 #include "solver/mesh/hex_mesh.hpp"
 
@@ -17,11 +22,39 @@ struct StepWork {
   double kinetic = 0, stress = 0, hourglass = 0, external = 0, body = 0;
 };
 
+/// The gas half of a model: gas blocks, their boundaries and the ALE choices (empty: a structure in vacuum).
+struct FlowSetup {
+  std::vector<GasBlock> blocks;
+  FlowBoundaries boundaries;
+  AleOptions ale;
+};
+
 class LagrangeSolver {
  public:
   /// Takes the mesh (positions become the initial state) and its blocks; computes masses, volumes, the forces at
-  /// t^0 and the first stable time step.
-  LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> blocks, double omega);
+  /// t^0 and the first stable time step. With gas blocks, initialize_gas() must follow before the first step.
+  LagrangeSolver(const HexMesh& mesh, std::vector<SolidBlock> blocks, double omega, FlowSetup flow = {});
+
+  /// Initial gas state: density and specific internal energy per element (gas elements read), velocity per node
+  /// (taken as u^{-1/2}). Computes gas masses, M', the level-0 forces and the stable Δt.
+  void initialize_gas(const std::vector<double>& density, const std::vector<double>& energy,
+                      const std::vector<double>& vx, const std::vector<double>& vy, const std::vector<double>& vz);
+  /// Reference positions of the gas nodes that relaxation returns to (initially the mesh; fixed: Eulerian).
+  std::vector<double>& reference_x() { return xref_; }
+  std::vector<double>& reference_y() { return yref_; }
+  std::vector<double>& reference_z() { return zref_; }
+  /// Gas totals at the current level (deterministic sums): mass [kg] and internal energy Σ m e [J].
+  double gas_mass() const;
+  double gas_internal_energy() const;
+  /// What the last advection moved (kinetic-energy loss, boundary mass and energy).
+  const RemapReport& last_remap() const { return remap_report_; }
+  const std::vector<GasBlock>& gas_blocks() const { return flow_.blocks; }
+  FlowBoundaries& boundaries() { return flow_.boundaries; }
+  const FlowBoundaries& boundaries() const { return flow_.boundaries; }
+  /// The gas block of each element (−1: not gas).
+  const std::vector<int>& gas_block_of() const { return gas_block_of_; }
+  /// Pressure of a gas element at the current level [Pa].
+  double pressure(Index e) const { return -elems_.cur.sxx[e]; }
 
   /// Advances one step: Δt^{n-1/2} = dt_half, Δt^n = dt. `load` scales the external load shape (NodeFields::ex..).
   /// Returns false, leaving the state at t^n in `cur`, when an element inverts or a value is non-finite;
@@ -53,6 +86,14 @@ class LagrangeSolver {
   void advance_positions(double dt_half, double dt, double load);
   /// Elemental update at t^{n+1} and the forces of the next step; `update_state` false only computes forces.
   bool update_elements(double dt, bool update_state);
+  /// Gas: mesh relaxation and advection of the level just computed (into `next`).
+  bool advance_ale();
+  /// Gas: forces of the next level on the final mesh, boundary tractions, periodic folding.
+  void compute_gas_forces(bool update_state);
+  /// Slip walls, inflow velocity and periodic copies on the velocities `v*` at positions `x*`.
+  void apply_gas_velocity_constraints(const NodeState& at);
+  /// Minimum stable Δt over all elements, or false naming the lowest failed element.
+  bool reduce_dt_limits();
 
   const HexMesh& mesh_;
   std::vector<SolidBlock> blocks_;
@@ -64,6 +105,12 @@ class LagrangeSolver {
   Index failed_element_ = -1;
   StepWork work_;
   std::vector<std::array<double, 5>> reduction_scratch_;
+  FlowSetup flow_;
+  std::vector<int> gas_block_of_;
+  std::unique_ptr<Remapper> remapper_;
+  std::vector<double> xref_, yref_, zref_, xr_, yr_, zr_;
+  RemapReport remap_report_;
+  double dt_half_ = 0;
   mutable std::vector<std::array<double, 1>> scalar_scratch_;
 };
 
