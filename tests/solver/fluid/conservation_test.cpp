@@ -1,0 +1,124 @@
+// Invariances of the ALE gas step on a fully periodic box: free-stream preservation on a distorted mesh whose nodes
+// move, and conservation of mass, momentum and total energy through Lagrange step + relaxation + advection with a
+// random mesh motion.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "tests/solver/fluid/fluid_support.hpp"
+
+namespace tamale::test {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// A periodic box [0,1]³ whose interior is distorted by a smooth periodic displacement (boundaries still pair).
+struct PeriodicBox {
+  HexMesh mesh;
+  std::unique_ptr<LagrangeSolver> solver;
+  PeriodicBox(int n, double distortion) {
+    mesh = generate_box(n, n, n, 1.0, 1.0, 1.0, [&](double& x, double& y, double& z) {
+      const double dx = distortion * std::sin(kTwoPi * x) * std::sin(kTwoPi * y) * std::cos(kTwoPi * z);
+      const double dy = distortion * std::sin(kTwoPi * y) * std::cos(kTwoPi * x) * std::sin(kTwoPi * z);
+      const double dz = distortion * std::sin(kTwoPi * z) * std::sin(kTwoPi * x);
+      x += dx;
+      y += dy;
+      z += dz;
+    });
+    FlowSetup flow;
+    flow.blocks.push_back(air_block(mesh));
+    flow.boundaries.periodic = pair_periodic_nodes(
+        mesh, {{"xmin", "xmax", {0, {1, 0, 0}}}, {"ymin", "ymax", {0, {0, 1, 0}}}, {"zmin", "zmax", {0, {0, 0, 1}}}});
+    solver = std::make_unique<LagrangeSolver>(mesh, std::vector<SolidBlock>{}, 0.0, std::move(flow));
+  }
+  std::array<double, 3> momentum() const {
+    const auto& n = solver->nodes();
+    std::array<double, 3> p{};
+    for (Index i = 0; i < mesh.num_nodes(); ++i) {
+      p[0] += n.mass[i] * n.cur.vx[i];
+      p[1] += n.mass[i] * n.cur.vy[i];
+      p[2] += n.mass[i] * n.cur.vz[i];
+    }
+    return p;
+  }
+  // Moves every reference position by a random displacement of up to `amp` (slaves follow their masters).
+  void randomise_reference(std::mt19937& rng, double amp) {
+    std::uniform_real_distribution<double> u(-amp, amp);
+    for (Index i = 0; i < mesh.num_nodes(); ++i) {
+      solver->reference_x()[i] = mesh.x[i] + u(rng);
+      solver->reference_y()[i] = mesh.y[i] + u(rng);
+      solver->reference_z()[i] = mesh.z[i] + u(rng);
+    }
+  }
+};
+
+TEST(GasAle, UniformFlowStaysUniformOnADistortedMovingPeriodicMesh) {
+  PeriodicBox box(8, 0.03);
+  LagrangeSolver& s = *box.solver;
+  const Index ne = box.mesh.num_elements(), nn = box.mesh.num_nodes();
+  const double u0[3] = {0.3, -0.2, 0.1};
+  s.initialize_gas(std::vector<double>(ne, 1.0), std::vector<double>(ne, 2.5), std::vector<double>(nn, u0[0]),
+                   std::vector<double>(nn, u0[1]), std::vector<double>(nn, u0[2]));
+  std::mt19937 rng(7);
+  march(s, 1.0, 0.5, [&](double) { box.randomise_reference(rng, 0.01); });
+  double err_rho = 0, err_p = 0, err_u = 0;
+  for (Index e = 0; e < ne; ++e) {
+    err_rho = std::max(err_rho, std::fabs(s.elements().mass[e] / s.elements().cur.volume[e] - 1.0));
+    err_p = std::max(err_p, std::fabs(s.pressure(e) - 1.0));
+  }
+  for (Index i = 0; i < nn; ++i) {
+    const auto& c = s.nodes().cur;
+    err_u = std::max({err_u, std::fabs(c.vx[i] - u0[0]), std::fabs(c.vy[i] - u0[1]), std::fabs(c.vz[i] - u0[2])});
+  }
+  std::printf("free stream after t = 1.0: max |rho-1| %.2e, |p-1| %.2e, |u-u0| %.2e\n", err_rho, err_p, err_u);
+  EXPECT_LT(err_rho, 1e-12);
+  EXPECT_LT(err_p, 1e-12);
+  EXPECT_LT(err_u, 1e-12);
+}
+
+TEST(GasAle, ClosedPeriodicBoxConservesMassMomentumAndTotalEnergy) {
+  PeriodicBox box(8, 0.03);
+  LagrangeSolver& s = *box.solver;
+  const Index ne = box.mesh.num_elements(), nn = box.mesh.num_nodes();
+  std::vector<double> rho(ne), e(ne), vx(nn), vy(nn), vz(nn);
+  for (Index k = 0; k < ne; ++k) {
+    const Index* c = box.mesh.element_nodes(k);
+    double x = 0, y = 0, z = 0;
+    for (int i = 0; i < 8; ++i) {
+      x += 0.125 * box.mesh.x[c[i]];
+      y += 0.125 * box.mesh.y[c[i]];
+      z += 0.125 * box.mesh.z[c[i]];
+    }
+    rho[k] = 1.0 + 0.5 * std::exp(-40 * ((x - 0.5) * (x - 0.5) + (y - 0.5) * (y - 0.5) + (z - 0.5) * (z - 0.5)));
+    e[k] = 2.5 / rho[k] * (1.0 + 0.3 * std::sin(kTwoPi * x));
+  }
+  for (Index i = 0; i < nn; ++i) {
+    vx[i] = 0.3 + 0.2 * std::sin(kTwoPi * box.mesh.y[i]);
+    vy[i] = 0.1 * std::cos(kTwoPi * box.mesh.z[i]);
+    vz[i] = -0.2 + 0.1 * std::sin(kTwoPi * box.mesh.x[i]);
+  }
+  s.initialize_gas(rho, e, vx, vy, vz);
+  const double m0 = s.gas_mass(), e0 = s.gas_internal_energy() + s.kinetic_energy();
+  const auto p0 = box.momentum();
+  std::mt19937 rng(11);
+  double lost = 0;
+  march(s, 1.0, 0.5, [&](double) {
+    box.randomise_reference(rng, 0.02);
+    lost += s.last_remap().kinetic_loss;
+  });
+  const auto p1 = box.momentum();
+  const double dm = std::fabs(s.gas_mass() - m0) / m0;
+  const double de = std::fabs(s.gas_internal_energy() + s.kinetic_energy() - e0) / e0;
+  const double dp = std::max({std::fabs(p1[0] - p0[0]), std::fabs(p1[1] - p0[1]), std::fabs(p1[2] - p0[2])}) / m0;
+  std::printf("closed box, random mesh motion: |dm|/m %.2e, |dp|/m %.2e m/s, |dE|/E %.2e (KE lost in remap and returned %.3e J of %.3e J)\n",
+              dm, dp, de, lost, e0);
+  EXPECT_LT(dm, 1e-13);
+  EXPECT_LT(dp, 1e-13);
+  EXPECT_LT(de, 1e-13);
+  EXPECT_GT(lost, 0.0);  // the remap does dissipate (the test can tell an exact-but-trivial remap from this)
+}
+
+}  // namespace
+}  // namespace tamale::test
