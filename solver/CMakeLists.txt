@@ -10,6 +10,7 @@ add_library(tamale_solver
   boundary/periodic.cpp
   ale/topology.cpp
   ale/advect.cpp
+  io/flow_config.cpp
 )
 add_library(tamale::solver ALIAS tamale_solver)
 target_link_libraries(tamale_solver
@@ -19,6 +20,8 @@ target_link_libraries(tamale_solver
 add_library(tamale_solver_io
   io/vtu_io.cpp
   driver.cpp
+  flow_driver.cpp
+  io/line_probe.cpp
 )
 add_library(tamale::solver_io ALIAS tamale_solver_io)
 target_link_libraries(tamale_solver_io

@@ -9,6 +9,7 @@
 
 #include "solver/core/error.hpp"
 #include "solver/driver.hpp"
+#include "solver/flow_driver.hpp"  // flow (issue 5)
 #include "solver/io/case_file.hpp"
 #include "solver/io/config.hpp"
 #include "solver/io/vtu_io.hpp"
@@ -23,12 +24,14 @@ namespace {
 struct Loaded {
   StudyConfig config;
   RunProvenance provenance;
+  FlowConfig flow;  // flow (issue 5)
 };
 
 Loaded load_case(const std::string& path, const std::vector<std::string>& sets) {
   CaseReader reader(path, sets);
   Loaded l;
   l.config = read_config(reader);
+  l.flow = read_flow_config(reader);  // flow (issue 5): case.kind = "flow" and its keys
   reader.finish();
   l.provenance = {path, reader.sha256(), sets, reader.resolved()};
   return l;
@@ -84,6 +87,14 @@ int main(int argc, char** argv) {
     }
     if (threads > 0) omp_set_num_threads(threads);
     const Loaded l = load_case(case_file, sets);
+    // --- flow (issue 5): a gas run on its own box mesh ---
+    if (l.flow.enabled && app.got_subcommand("run")) {
+      FlowStudy flow(l.config, l.flow, l.provenance, quiet);
+      const RunSummary r = flow.run(out);
+      std::printf("run: %ld steps, dt %.3e .. %.3e s, wall %.2f s -> %s\n", r.steps, r.dt_min, r.dt_max, r.wall_s, out.c_str());
+      return 0;
+    }
+    // --- end flow ---
     HexMesh mesh = build_study_mesh(l.config, fs::path(case_file).parent_path());
     if (app.got_subcommand("mesh")) {
       const MeshQuality q = compute_quality(mesh);

@@ -1,0 +1,43 @@
+// Case-file keys of a gas (flow) run: [fluid], [fluid.mesh], [initial], [ale], [boundary], [[output.line]].
+// Read by read_flow_config() between read_config() and reader.finish(); a run is a flow run when case.kind = "flow".
+#pragma once
+#include <string>
+#include <vector>
+
+#include "solver/io/case_file.hpp"
+
+namespace tamale {
+
+struct LineProbeConfig {
+  std::vector<double> start, end;  ///< end points [m]
+  int count = 100;                 ///< samples along the line
+  std::vector<double> times;       ///< sample times [s] (empty: the end time)
+};
+
+struct FlowConfig {
+  bool enabled = false;            ///< case.kind == "flow"
+  double gamma = 1.4, gas_constant = 287.0;
+  double q_linear = 0.1, q_quadratic = 1.0, hourglass_q = 0.05;
+  // mesh: a box [0,lx]×[0,ly]×[0,lz] of nx×ny×nz hexahedra (face sets xmin … zmax)
+  int nx = 100, ny = 1, nz = 1;
+  double lx = 1, ly = 0.01, lz = 0.01;
+  // initial state: uniform, or a Riemann problem split at x = split_x
+  std::string initial = "uniform";
+  double rho = 1.2, p = 101325, split_x = 0.5, rho_right = 0.125, p_right = 0.1;
+  std::vector<double> velocity{0, 0, 0};
+  // ALE
+  bool ale = true, ke_to_internal = true, second_order = true;
+  double relax = 1.0;
+  // boundaries
+  std::vector<std::string> slip;   ///< face sets that are slip walls (planar)
+  std::string periodic;            ///< "", or box directions to make periodic, e.g. "x", "xy"
+  std::string inflow_faces, outflow_faces;
+  double inflow_density = 1.2, inflow_pressure = 101325, outflow_pressure = 101325;
+  std::vector<double> inflow_velocity{0, 0, 0};
+  bool inflow_reflective = true, outflow_reflective = true;
+  std::vector<LineProbeConfig> lines;
+};
+
+FlowConfig read_flow_config(CaseReader& reader);
+
+}  // namespace tamale
