@@ -18,23 +18,36 @@ bool CompareReport::ok() const {
 namespace {
 
 void compare_histories(const Series& a, const Series& b, const CompareOptions& o, CompareReport& r) {
-  const bool same_grid = a.size() == b.size() && std::abs(a.dt - b.dt) <= 1e-9 * a.dt &&
-                         std::abs(a.t.front() - b.t.front()) <= 1e-9 * a.dt;
-  std::vector<std::size_t> rows;  // rows of A inside B's time span
+  // Aligned: the same uniform grid from the same t0 (B may be shorter), so row i of A is row i of B.
+  const bool aligned = std::abs(a.dt - b.dt) <= 1e-9 * a.dt && std::abs(a.t.front() - b.t.front()) <= 1e-9 * a.dt;
+  std::vector<std::size_t> rows;  // rows of A inside B's time span (and before t_end, if set)
   std::vector<double> at;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (a.t[i] >= b.t.front() && a.t[i] <= b.t.back()) {
+  const bool limited = o.t_end > 0;
+  if (limited && b.t.back() < o.t_end - 1e-9 * a.dt)
+    r.problems.push_back("B ends at " + std::to_string(b.t.back()) + " s, before the compared span's end " +
+                         std::to_string(o.t_end) + " s");
+  if (limited && a.t.back() < o.t_end - 1e-9 * a.dt)
+    r.problems.push_back("A ends at " + std::to_string(a.t.back()) + " s, before the compared span's end " +
+                         std::to_string(o.t_end) + " s");
+  std::size_t wanted = 0;  // rows of A in the compared span
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (limited && a.t[i] > o.t_end + 1e-9 * a.dt) continue;
+    ++wanted;
+    if (aligned ? i < b.size() : a.t[i] >= b.t.front() && a.t[i] <= b.t.back()) {
       rows.push_back(i);
       at.push_back(a.t[i]);
     }
-  if (!same_grid) {
+  }
+  if (limited)
+    r.notes.push_back("histories compared over t <= " + std::to_string(o.t_end) + " s (" + std::to_string(rows.size()) +
+                      " samples of A)");
+  if (!aligned)
     r.notes.push_back("time grids differ (A: " + std::to_string(a.size()) + " samples, dt " + std::to_string(a.dt) +
                       " s; B: " + std::to_string(b.size()) + " samples, dt " + std::to_string(b.dt) +
                       " s): B interpolated onto A's t over their overlap");
-    if (at.size() < a.size() * 9 / 10)
-      r.problems.push_back("B covers only " + std::to_string(at.size()) + " of A's " + std::to_string(a.size()) +
-                           " samples");
-  }
+  if (at.size() < wanted * 9 / 10)
+    r.problems.push_back("B covers only " + std::to_string(at.size()) + " of A's " + std::to_string(wanted) +
+                         " samples" + (limited ? "" : " (set a span with --t-end to compare a shorter run)"));
   if (at.size() < 2) return;
   for (std::size_t k = 0; k < a.names.size(); ++k) {
     const auto& name = a.names[k];
@@ -44,10 +57,10 @@ void compare_histories(const Series& a, const Series& b, const CompareOptions& o
       continue;
     }
     const auto& xa = a.columns[k];
-    const auto xb = same_grid ? b.column(name) : spline_resample(b.t, b.column(name), at);
+    const auto xb = aligned ? b.column(name) : spline_resample(b.t, b.column(name), at);
     double scale = 0, worst = 0, worst_a = 0, worst_b = 0;
     for (std::size_t j = 0; j < rows.size(); ++j) {
-      const double va = xa[rows[j]], vb = xb[same_grid ? rows[j] : j];
+      const double va = xa[rows[j]], vb = xb[aligned ? rows[j] : j];
       scale = std::max(scale, std::abs(va));
       if (std::abs(va - vb) >= worst) {
         worst = std::abs(va - vb);
@@ -91,6 +104,15 @@ void compare_modes(const Series& a, const Series& b, const CompareOptions& o, Co
     const auto& x = ma->modes[m];
     const auto& y = mb->modes[m];
     const auto add = [&](const std::string& what, double va, double vb) {
+      // An estimate that failed (NaN) in both runs agrees; in one run only, that is a difference.
+      if (std::isnan(va) && std::isnan(vb)) {
+        r.notes.push_back(x.name + " " + what + ": not estimable in either run");
+        return;
+      }
+      if (std::isnan(va) != std::isnan(vb)) {
+        r.problems.push_back(x.name + " " + what + " not estimable in " + (std::isnan(va) ? "A" : "B") + " only");
+        return;
+      }
       r.checked.push_back({x.name + " " + what, va, vb, std::abs(va - vb), o.atol + o.rtol * std::abs(va)});
     };
     add("frequency [Hz]", x.frequency.frequency_hz, y.frequency.frequency_hz);

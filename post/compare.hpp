@@ -14,7 +14,8 @@ struct CompareOptions {
   double rtol = 1e-3;   ///< relative tolerance: per history column relative to the column's max |value|
   double atol = 1e-12;  ///< absolute tolerance added to every allowance
   bool histories = true;
-  bool modes = true;
+  bool modes = true;    ///< the modal analysis needs whole records; off for a short run held against a long one
+  double t_end = 0;     ///< > 0: compare histories over t <= t_end only (both runs must reach it)
   AnalysisOptions analysis;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -78,43 +79,69 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
                            format(series.source_dt_max) + " s): resampled at dt = " + format(series.dt) + " s");
 
   run.spectrum = compute_psd(x, series.dt, options.spectrum);
-  const auto peaks = find_peaks(run.spectrum, options.peaks);
-  if (peaks.empty())
+  auto search = search_peaks(run.spectrum, options.peaks);
+  if (search.kept.empty())
     throw AnalysisError(run.source + ": no spectral peak found in column '" + options.column + "'");
+  run.rejected_peaks = std::move(search.rejected);
+  const auto& peaks = search.kept;
   const auto bands = compute_bands(run.spectrum, peaks);
   auto responses = band_filter(x, series.dt, bands, options.filter);
   const bool tapered = options.filter.edges == EdgeHandling::taper || options.filter.edges == EdgeHandling::reflect;
   const double usable_end =
       series.t.back() - (tapered ? std::clamp(options.filter.end_taper_fraction, 0.0, 1.0) : 0.0) * series.duration();
   const double second_hz = bands.size() > 1 ? bands[1].peak_hz : bands[0].peak_hz;
+  // The pencil models the whole (low-passed) signal, so it counts the weak peaks that pass its low-pass filter too:
+  // left out, they would take the spare poles or bend the modes' own.
+  std::size_t pencil_modes = bands.size();
+  const double pencil_cutoff = 0.4 * options.pencil.samples_per_period * bands.back().peak_hz;
+  for (const auto& p : run.rejected_peaks)
+    if (p.peak.frequency_hz < pencil_cutoff) ++pencil_modes;
 
   for (std::size_t m = 0; m < bands.size(); ++m) {
     ModeResult mode;
     mode.name = m < options.names.size() ? options.names[m] : "mode" + std::to_string(m + 1);
     mode.band = bands[m];
+    mode.peak_relative_psd = peaks[m].relative_psd;
     mode.response = std::move(responses[m]);
     const double f_peak = mode.band.peak_hz;
-    mode.frequency_window =
-        choose_window(find_window(options.frequency_windows, mode.name, m),
-                      default_frequency_window(m, f_peak, second_hz), run, usable_end,
-                      mode.name + " frequency", mode.warnings);
-    mode.fit_window = choose_window(find_window(options.fit_windows, mode.name, m),
-                                    default_fit_window(m, f_peak, second_hz), run, usable_end, mode.name + " fit",
-                                    mode.warnings);
+    const Window* given_frequency_window = find_window(options.frequency_windows, mode.name, m);
+    const Window* given_fit_window = find_window(options.fit_windows, mode.name, m);
+    // Asked for: named, given a window, or counted by max_modes. Only such a mode's failure fails the analysis.
+    const bool requested =
+        m < options.names.size() || given_frequency_window || given_fit_window || options.peaks.max_modes > 0;
+    const std::string label = mode.name + " (" + format(f_peak) + " Hz)";
     const double chatter_gap = 0.25 / f_peak;
     const double t0 = series.t.front();
     try {
+      // The paper's method: windows, extrema, frequency, envelope.
+      mode.frequency_window = choose_window(given_frequency_window, default_frequency_window(m, f_peak, second_hz),
+                                            run, usable_end, mode.name + " frequency", mode.warnings);
+      mode.fit_window = choose_window(given_fit_window, default_fit_window(m, f_peak, second_hz), run, usable_end,
+                                      mode.name + " fit", mode.warnings);
       const auto freq_extrema = find_extrema(mode.response, t0, series.dt, mode.frequency_window.begin,
                                              mode.frequency_window.end, chatter_gap);
       mode.frequency = frequency_from_extrema(freq_extrema);
       mode.fit_extrema =
           find_extrema(mode.response, t0, series.dt, mode.fit_window.begin, mode.fit_window.end, chatter_gap);
       mode.fit = fit_envelope(mode.fit_extrema, 2 * std::numbers::pi * mode.frequency.frequency_hz);
+    } catch (const AnalysisError& e) {
+      std::string what = e.what();
+      if (what.rfind(run.source, 0) == 0) what = what.substr(run.source.size() + 2);  // choose_window's prefix
+      if (requested) throw AnalysisError(run.source + ": " + label + ": " + what);
+      run.warnings.push_back(label + " dropped (not named, no window given): " + what +
+                             "; name it or set --window/--freq-window to make this an error, or --max-modes/--fmax "
+                             "to exclude it");
+      continue;
+    }
+    // The second estimator is a cross-check: its failure on one mode is reported, not fatal.
+    try {
       mode.alt = estimate_pencil(x, t0, series.dt, mode.fit_window.begin, mode.fit_window.end, f_peak,
-                                 mode.band.low_hz, mode.band.high_hz, bands.size(), bands.back().peak_hz,
+                                 mode.band.low_hz, mode.band.high_hz, pencil_modes, bands.back().peak_hz,
                                  options.pencil);
     } catch (const AnalysisError& e) {
-      throw AnalysisError(run.source + ": " + mode.name + " (" + format(f_peak) + " Hz): " + e.what());
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      mode.alt = PencilEstimate{nan, nan, nan, nan, 0, 0};
+      mode.warnings.push_back(std::string("second estimator failed, zeta_alt = n/a: ") + e.what());
     }
     if (mode.frequency.extrema < options.min_extrema)
       mode.warnings.push_back("only " + std::to_string(mode.frequency.extrema) + " extrema in the frequency window " +
@@ -124,6 +151,21 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
       mode.warnings.push_back("only " + std::to_string(mode.fit_extrema.size()) + " extrema in the fit window " +
                               window_text(mode.fit_window) + " (the paper uses at least " +
                               std::to_string(options.min_extrema) + ")");
+    // Plausibility: the extrema frequency must be the spectral peak's (and inside the band).
+    const double f = mode.frequency.frequency_hz;
+    const double allowed = options.peak_mismatch_resolutions * run.spectrum.resolution_hz;
+    if (f < mode.band.low_hz || f >= mode.band.high_hz)
+      mode.warnings.push_back("frequency from the extrema " + format(f) + " Hz lies outside the band " +
+                              format(mode.band.low_hz) + "-" + format(mode.band.high_hz) +
+                              " Hz: the filtered response is not this mode's");
+    else if (std::abs(f - f_peak) > allowed)
+      mode.warnings.push_back("frequency from the extrema " + format(f) + " Hz differs from the spectral peak " +
+                              format(f_peak) + " Hz by more than " + format(allowed) + " Hz (" +
+                              format(options.peak_mismatch_resolutions) + " x the resolution 1/T)");
+    if (std::isfinite(mode.alt.frequency_hz) && std::abs(mode.alt.frequency_hz - f_peak) > allowed)
+      mode.warnings.push_back("matrix pencil pole at " + format(mode.alt.frequency_hz) +
+                              " Hz differs from the spectral peak " + format(f_peak) + " Hz by more than " +
+                              format(allowed) + " Hz: zeta_alt may belong to another pole");
     const double combined = std::hypot(mode.fit.zeta_std, std::isfinite(mode.alt.zeta_std) ? mode.alt.zeta_std : 0.0);
     if (std::abs(mode.fit.zeta - mode.alt.zeta) > options.disagreement_factor * combined)
       mode.warnings.push_back("zeta estimates disagree: envelope " + format(mode.fit.zeta) + " +- " +
@@ -132,6 +174,19 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
                               "x their combined uncertainty)");
     for (const auto& w : mode.warnings) run.warnings.push_back(mode.name + ": " + w);
     run.modes.push_back(std::move(mode));
+  }
+  if (run.modes.empty())
+    throw AnalysisError(run.source + ": no mode could be analysed (" + run.warnings.back() + ")");
+  if (bands.size() < options.names.size()) {
+    std::string missing;
+    for (std::size_t m = bands.size(); m < options.names.size(); ++m)
+      missing += (missing.empty() ? "" : ", ") + options.names[m];
+    std::string weaker;
+    for (const auto& p : run.rejected_peaks)
+      weaker += (weaker.empty() ? "" : ", ") + format(p.peak.frequency_hz) + " Hz (" + format(p.peak.relative_psd) + ")";
+    run.warnings.push_back("no significant peak for " + missing + " (a single-mode impulse barely excites the other "
+                           "mode)" + (weaker.empty() ? "" : "; weaker peaks, PSD relative to the strongest: " + weaker +
+                                                                 ": see --min-peak"));
   }
   return run;
 }
@@ -147,18 +202,30 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     for (const auto& m : modes) s += (s.empty() ? "" : ", ") + format(m.band.peak_hz);
     return s + " Hz";
   };
-  if (vm.size() != fm.size())
-    throw AnalysisError("cannot match modes: vacuum run " + report.vacuum.source + " has " + list(vm) +
-                        ", flow run " + report.flow.source + " has " + list(fm));
+  std::vector<bool> flow_used(fm.size(), false);
   for (std::size_t m = 0; m < vm.size(); ++m) {
-    if (fm[m].band.peak_hz < vm[m].band.low_hz || fm[m].band.peak_hz >= vm[m].band.high_hz)
-      throw AnalysisError("cannot match modes: flow " + fm[m].name + " at " + format(fm[m].band.peak_hz) +
-                          " Hz lies outside the vacuum band " + format(vm[m].band.low_hz) + "-" +
-                          format(vm[m].band.high_hz) + " Hz");
+    // The flow mode whose spectral peak lies in the vacuum mode's band (the nearest if several).
+    std::size_t match = fm.size();
+    for (std::size_t k = 0; k < fm.size(); ++k)
+      if (!flow_used[k] && fm[k].band.peak_hz >= vm[m].band.low_hz && fm[k].band.peak_hz < vm[m].band.high_hz &&
+          (match == fm.size() || std::abs(fm[k].band.peak_hz - vm[m].band.peak_hz) <
+                                     std::abs(fm[match].band.peak_hz - vm[m].band.peak_hz)))
+        match = k;
+    if (match == fm.size()) {
+      const std::string what = "no flow mode in the vacuum " + vm[m].name + " band " + format(vm[m].band.low_hz) +
+                               "-" + format(vm[m].band.high_hz) + " Hz (flow run " + report.flow.source + " has " +
+                               list(fm) + ")";
+      const bool named = std::any_of(options.names.begin(), options.names.end(),
+                                     [&](const std::string& n) { return n == vm[m].name; });
+      if (named) throw AnalysisError("cannot match modes: " + what);
+      report.warnings.push_back(vm[m].name + " skipped: " + what);
+      continue;
+    }
+    flow_used[match] = true;
     DampingMode d;
     d.name = vm[m].name;
     d.vacuum = vm[m];
-    d.flow = fm[m];
+    d.flow = fm[match];
     // Paper p. 8: the impulse is short, so both runs start from the same amplitude; the first pass estimates it, the
     // second fits zeta alone with A fixed at the mean.
     d.amplitude_fixed = 0.5 * (d.vacuum.fit.amplitude + d.flow.fit.amplitude);
@@ -177,6 +244,13 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     for (const auto& w : d.warnings) report.warnings.push_back(d.name + ": " + w);
     report.modes.push_back(std::move(d));
   }
+  for (std::size_t k = 0; k < fm.size(); ++k)
+    if (!flow_used[k])
+      report.warnings.push_back("flow " + fm[k].name + " (" + format(fm[k].band.peak_hz) +
+                                " Hz) matches no vacuum mode: skipped");
+  if (report.modes.empty())
+    throw AnalysisError("cannot match modes: vacuum run " + report.vacuum.source + " has " + list(vm) +
+                        ", flow run " + report.flow.source + " has " + list(fm));
   return report;
 }
 

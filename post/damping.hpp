@@ -34,6 +34,10 @@ struct AnalysisOptions {
   PencilOptions pencil;
   std::size_t min_extrema = 15;                  ///< fewer in a window: warning (the paper's own minimum, p. 8)
   double disagreement_factor = 2;                ///< warn if |zeta - zeta_alt| > this * combined uncertainty
+  /// Warn if the extrema frequency and the spectral peak differ by more than this fraction of the spectrum's
+  /// resolution 1/T (the peak is refined well below it on a clean mode; a larger gap means the band holds beating
+  /// or a second mode, or the window sees a different frequency than the whole record).
+  double peak_mismatch_resolutions = 0.25;
 };
 
 /// The paper's default windows for the mode at `index` (0: first bending, 1: first torsion; higher modes take the
@@ -49,7 +53,8 @@ struct ModeResult {
   Window fit_window;
   std::vector<Extremum> fit_extrema;  ///< peaks/troughs in fit_window
   EnvelopeFit fit;                    ///< A and zeta free (the paper's first pass)
-  PencilEstimate alt;                 ///< matrix pencil on the unfiltered signal in fit_window
+  PencilEstimate alt;                 ///< matrix pencil on the unfiltered signal in fit_window; NaN if it failed
+  double peak_relative_psd = 0;       ///< the band's spectral peak relative to the strongest peak
   std::vector<double> response;       ///< the filtered modal response on the series' t grid
   std::vector<std::string> warnings;
 };
@@ -63,11 +68,15 @@ struct ModesReport {
   Spectrum spectrum;
   std::vector<double> t;                   ///< the uniform time grid [s]
   std::vector<ModeResult> modes;           ///< sorted by frequency
+  std::vector<RejectedPeak> rejected_peaks;///< spectral peaks not analysed (too weak, beyond --max-modes, ...)
   std::vector<std::string> warnings;       ///< run-level and every mode's, prefixed by the mode name
 };
 
-/// Modes of one history: found automatically, filtered, frequency and damping per mode. Throws AnalysisError if no
-/// peak is found, a window lies outside the signal or holds fewer than 3 extrema; InputError for a missing column.
+/// Modes of one history: the significant spectral peaks (PeakOptions), filtered, frequency and damping per mode.
+/// The second estimator failing on a mode is a warning (alt = NaN). The paper's method failing (too few extrema,
+/// window outside the signal) is an AnalysisError for a mode the user asked for (named by --names, given a window,
+/// or counted by max_modes); an automatically found mode beyond those is dropped with a warning. Also throws if no
+/// peak is found or no mode survives; InputError for a missing column.
 ModesReport analyse_modes(const Series& series, const AnalysisOptions& options = {});
 
 struct DampingMode {
@@ -88,8 +97,8 @@ struct DampingReport {
   std::vector<std::string> warnings;
 };
 
-/// The two-pass damping of the paper (p. 8) for every mode found in both runs. Throws AnalysisError if the runs'
-/// modes cannot be matched (different counts or a frequency shift larger than the band).
+/// The two-pass damping of the paper (p. 8) for every mode found in both runs. A vacuum mode is matched by the flow
+/// mode whose spectral peak lies in its band; an unmatched mode is a warning, or an AnalysisError if it is named.
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options = {});
 
 }  // namespace tamale::post

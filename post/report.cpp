@@ -50,6 +50,10 @@ std::string modes_markdown(const ModesReport& r) {
         << m.frequency.extrema << " | " << interval(m.fit_window) << " | " << m.fit_extrema.size() << " | "
         << num(m.fit.amplitude, 4) << " | " << num(m.fit.zeta, 4) << " | " << num(m.fit.zeta_std, 2) << " | "
         << num(m.alt.zeta, 4) << " | " << num(m.alt.zeta_std, 2) << " |\n";
+  if (!r.rejected_peaks.empty()) {
+    out << "\nSpectral peaks not analysed (see --min-peak, --max-modes, --fmin, --fmax):\n";
+    for (const auto& p : r.rejected_peaks) out << "- " << num(p.peak.frequency_hz, 6) << " Hz: " << p.reason << "\n";
+  }
   warnings_markdown(out, r.warnings);
   return out.str();
 }
@@ -60,7 +64,13 @@ std::string table2_markdown(const std::vector<ModesReport>& reports) {
   for (const auto& r : reports) columns = std::max(columns, r.modes.size());
   out << "## Natural frequencies (layout of the paper's Table 2)\n\n| RPM |";
   for (std::size_t m = 0; m < columns; ++m) {
-    const std::string name = reports.front().modes.size() > m ? reports.front().modes[m].name : "mode" + std::to_string(m + 1);
+    // The name from the first run that has this mode (a bending-only run may lack the torsion mode).
+    std::string name = "mode" + std::to_string(m + 1);
+    for (const auto& r : reports)
+      if (r.modes.size() > m) {
+        name = r.modes[m].name;
+        break;
+      }
     out << " " << name << " frequency [Hz] | " << name << " standard deviation [Hz] |";
   }
   out << "\n|---|";
@@ -139,20 +149,21 @@ nlohmann::json mode_json(const ModeResult& m) {
       {"frequency_hz", m.frequency.frequency_hz},
       {"frequency_std_hz", finite(m.frequency.std_hz)},
       {"zeta", m.fit.zeta},
-      {"zeta_alt", m.alt.zeta},
+      {"zeta_alt", finite(m.alt.zeta)},
       {"zeta_uncertainty", finite(m.fit.zeta_std)},
       {"zeta_alt_uncertainty", finite(m.alt.zeta_std)},
       {"amplitude", m.fit.amplitude},
       {"amplitude_uncertainty", finite(m.fit.amplitude_std)},
-      {"amplitude_alt", m.alt.amplitude},
+      {"amplitude_alt", finite(m.alt.amplitude)},
       {"tau_s", m.fit.tau_s},
       {"window_s", window_json(m.fit_window)},
       {"extrema", m.fit_extrema.size()},
       {"frequency_window_s", window_json(m.frequency_window)},
       {"frequency_extrema", m.frequency.extrema},
-      {"frequency_alt_hz", m.alt.frequency_hz},
+      {"frequency_alt_hz", finite(m.alt.frequency_hz)},
       {"peak_hz", m.band.peak_hz},
       {"band_hz", {m.band.low_hz, m.band.high_hz}},
+      {"peak_relative_psd", m.peak_relative_psd},
       {"fit_points", extrema},
       {"warnings", m.warnings},
   };
@@ -161,8 +172,13 @@ nlohmann::json mode_json(const ModeResult& m) {
 nlohmann::json modes_json(const ModesReport& r) {
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& m : r.modes) modes.push_back(mode_json(m));
-  return {{"source", r.source}, {"column", r.column}, {"resampled", r.resampled}, {"dt_s", r.dt},
-          {"duration_s", r.duration}, {"metadata", r.metadata}, {"modes", modes}, {"warnings", r.warnings}};
+  nlohmann::json rejected = nlohmann::json::array();
+  for (const auto& p : r.rejected_peaks)
+    rejected.push_back({{"frequency_hz", p.peak.frequency_hz}, {"relative_psd", p.peak.relative_psd},
+                        {"reason", p.reason}});
+  return {{"source", r.source},     {"column", r.column},     {"resampled", r.resampled},
+          {"dt_s", r.dt},           {"duration_s", r.duration}, {"metadata", r.metadata},
+          {"modes", modes},         {"rejected_peaks", rejected}, {"warnings", r.warnings}};
 }
 
 nlohmann::json damping_json(const DampingReport& r) {
@@ -175,7 +191,7 @@ nlohmann::json damping_json(const DampingReport& r) {
         {"frequency_std_hz", finite(m.vacuum.frequency.std_hz)},
         {"frequency_flow_hz", m.flow.frequency.frequency_hz},
         {"zeta", m.zeta_aero},
-        {"zeta_alt", m.zeta_aero_alt},
+        {"zeta_alt", finite(m.zeta_aero_alt)},
         {"zeta_uncertainty", finite(m.zeta_aero_std)},
         {"amplitude", m.amplitude_fixed},
         {"window_s", window_json(m.vacuum.fit_window)},
@@ -189,10 +205,10 @@ nlohmann::json damping_json(const DampingReport& r) {
         {"tau_vacuum_s", m.vacuum_fixed.tau_s},
         {"tau_flow_s", m.flow_fixed.tau_s},
         {"amplitude_fixed", m.amplitude_fixed},
-        {"zeta_aero_alt", m.zeta_aero_alt},
+        {"zeta_aero_alt", finite(m.zeta_aero_alt)},
         {"zeta_aero_alt_uncertainty", finite(m.zeta_aero_alt_std)},
-        {"zeta_vacuum_alt", m.vacuum.alt.zeta},
-        {"zeta_flow_alt", m.flow.alt.zeta},
+        {"zeta_vacuum_alt", finite(m.vacuum.alt.zeta)},
+        {"zeta_flow_alt", finite(m.flow.alt.zeta)},
         {"first_pass", {{"vacuum", mode_json(m.vacuum)}, {"flow", mode_json(m.flow)}}},
         {"warnings", m.warnings},
     });

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -54,9 +55,10 @@ Spectrum compute_psd(const std::vector<double>& x, double dt, const SpectrumOpti
   return s;
 }
 
-std::vector<SpectralPeak> find_peaks(const Spectrum& s, const PeakOptions& options) {
+PeakSearch search_peaks(const Spectrum& s, const PeakOptions& options) {
+  PeakSearch result;
   const std::size_t n = s.psd.size();
-  if (n < 3) return {};
+  if (n < 3) return result;
   const double f_min = std::max(options.min_frequency_hz, 3 * s.resolution_hz);
   const double f_max = options.max_frequency_hz > 0 ? options.max_frequency_hz : s.frequency.back();
   std::vector<double> sorted(s.psd.begin() + 1, s.psd.end());
@@ -79,12 +81,43 @@ std::vector<SpectralPeak> find_peaks(const Spectrum& s, const PeakOptions& optio
     if (prominence < options.min_prominence) continue;
     const double offset = parabolic_offset(std::log(std::max(s.psd[i - 1], 1e-300)), std::log(p),
                                            std::log(std::max(s.psd[i + 1], 1e-300)));
-    peaks.push_back({i, (static_cast<double>(i) + offset) * s.df, p, prominence});
+    peaks.push_back({i, (static_cast<double>(i) + offset) * s.df, p, prominence, 0});
   }
+  if (peaks.empty()) return result;
+  // Strongest first: significance relative to the strongest, then the safety cap.
   std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) { return a.psd > b.psd; });
-  if (peaks.size() > options.max_peaks) peaks.resize(options.max_peaks);
-  std::sort(peaks.begin(), peaks.end(), [](const auto& a, const auto& b) { return a.frequency_hz < b.frequency_hz; });
-  return peaks;
+  const double strongest = peaks.front().psd;
+  for (auto& p : peaks) p.relative_psd = p.psd / strongest;
+  const auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return std::string(buf);
+  };
+  for (std::size_t k = 0; k < peaks.size(); ++k) {
+    if (peaks[k].relative_psd < options.min_relative_to_strongest)
+      result.rejected.push_back({peaks[k], "PSD " + text(peaks[k].relative_psd) + " of the strongest peak, below " +
+                                               text(options.min_relative_to_strongest)});
+    else if (result.kept.size() >= options.max_peaks)
+      result.rejected.push_back({peaks[k], "beyond the " + std::to_string(options.max_peaks) + " strongest peaks"});
+    else
+      result.kept.push_back(peaks[k]);
+  }
+  const auto by_frequency = [](const auto& a, const auto& b) { return a.frequency_hz < b.frequency_hz; };
+  std::sort(result.kept.begin(), result.kept.end(), by_frequency);
+  // The paper's modes are the first ones (first bending, first torsion): a limit keeps the lowest.
+  if (options.max_modes > 0 && result.kept.size() > options.max_modes) {
+    for (std::size_t k = options.max_modes; k < result.kept.size(); ++k)
+      result.rejected.push_back({result.kept[k], "beyond the " + std::to_string(options.max_modes) +
+                                                     " lowest modes (max_modes)"});
+    result.kept.resize(options.max_modes);
+  }
+  std::sort(result.rejected.begin(), result.rejected.end(),
+            [](const auto& a, const auto& b) { return a.peak.frequency_hz < b.peak.frequency_hz; });
+  return result;
+}
+
+std::vector<SpectralPeak> find_peaks(const Spectrum& s, const PeakOptions& options) {
+  return search_peaks(s, options).kept;
 }
 
 }  // namespace tamale::post

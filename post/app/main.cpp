@@ -67,6 +67,7 @@ struct AnalysisArgs {
   std::string column = "tip_le_normal", names;
   std::vector<std::string> windows, frequency_windows;
   std::string json;
+  PeakOptions peaks;
 
   void add_to(CLI::App* app) {
     app->add_option("--column", column, "history column analysed")->capture_default_str();
@@ -75,6 +76,17 @@ struct AnalysisArgs {
                     "damping-fit window MODE=T0:T1 [s] (MODE: name or 1-based index; default: paper p. 8-9)");
     app->add_option("--freq-window", frequency_windows, "natural-frequency window MODE=T0:T1 [s] (default: paper p. 8)");
     app->add_option("--json", json, "also write the results as JSON to FILE ('-' for stdout only)");
+    app->add_option("--fmin", peaks.min_frequency_hz, "ignore spectral peaks below HZ (always: below 3/T)")
+        ->check(CLI::NonNegativeNumber);
+    app->add_option("--fmax", peaks.max_frequency_hz, "ignore spectral peaks above HZ (0: Nyquist)")
+        ->check(CLI::NonNegativeNumber);
+    app->add_option("--max-modes", peaks.max_modes,
+                    "analyse only the N lowest significant modes (0: all); a failure on any of them is an error")
+        ->check(CLI::NonNegativeNumber);
+    app->add_option("--min-peak", peaks.min_relative_to_strongest,
+                    "significance: a peak's PSD relative to the strongest peak (0 keeps every peak)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
   }
   [[nodiscard]] AnalysisOptions options() const {
     AnalysisOptions o;
@@ -82,6 +94,10 @@ struct AnalysisArgs {
     o.names = split_names(names);
     o.fit_windows = parse_windows(windows, "--window");
     o.frequency_windows = parse_windows(frequency_windows, "--freq-window");
+    if (peaks.max_frequency_hz > 0 && peaks.max_frequency_hz <= peaks.min_frequency_hz)
+      throw InputError("--fmax " + std::to_string(peaks.max_frequency_hz) + " must exceed --fmin " +
+                       std::to_string(peaks.min_frequency_hz));
+    o.peaks = peaks;
     return o;
   }
 };
@@ -114,6 +130,12 @@ int main(int argc, char** argv) {
   compare->add_option("--atol", compare_options.atol, "absolute tolerance")->capture_default_str();
   compare->add_option("--column", compare_column, "column for the modal comparison")->capture_default_str();
   compare->add_option("--json", compare_json_file, "also write the comparison as JSON to FILE");
+  compare->add_option("--t-end", compare_options.t_end,
+                      "compare histories over t <= T [s] only (both runs must reach T); e.g. a short fresh run "
+                      "against a longer reference")
+      ->check(CLI::PositiveNumber);
+  bool history_only = false;
+  compare->add_flag("--history-only", history_only, "skip the modal comparison (needs whole records)");
 
 #ifdef TAMALE_HAVE_FIGURES
   auto* figures = app.add_subcommand("figures", "draw the paper's figure set for the runs into DIR");
@@ -157,6 +179,7 @@ int main(int argc, char** argv) {
       write_json(damping_json(report), damping_args.json);
     } else if (compare->parsed()) {
       compare_options.analysis.column = compare_column;
+      compare_options.modes = !history_only;
       const auto report = compare_runs(read_series(run_a), read_series(run_b), compare_options);
       std::cout << compare_markdown(report);
       write_json(compare_json(report), compare_json_file);
