@@ -89,7 +89,18 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
   const bool tapered = options.filter.edges == EdgeHandling::taper || options.filter.edges == EdgeHandling::reflect;
   const double usable_end =
       series.t.back() - (tapered ? std::clamp(options.filter.end_taper_fraction, 0.0, 1.0) : 0.0) * series.duration();
-  const double second_hz = bands.size() > 1 ? bands[1].peak_hz : bands[0].peak_hz;
+  // The paper's default windows belong to a mode kind: a mode named bending or torsion gets that kind's windows
+  // wherever it sits (e.g. torsion alone above --fmin); other modes go by their index in frequency order.
+  const auto name_of = [&](std::size_t m) {
+    return m < options.names.size() ? options.names[m] : "mode" + std::to_string(m + 1);
+  };
+  const auto kind_of = [&](std::size_t m) -> std::size_t {
+    const auto name = name_of(m);
+    return name == "bending" ? 0 : name == "torsion" ? 1 : m;
+  };
+  double second_hz = bands.size() > 1 ? bands[1].peak_hz : bands[0].peak_hz;
+  for (std::size_t m = 0; m < bands.size(); ++m)
+    if (kind_of(m) == 1) second_hz = bands[m].peak_hz;
   // The pencil models the whole (low-passed) signal, so it counts the weak peaks that pass its low-pass filter too:
   // left out, they would take the spare poles or bend the modes' own.
   std::size_t pencil_modes = bands.size();
@@ -99,7 +110,8 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
 
   for (std::size_t m = 0; m < bands.size(); ++m) {
     ModeResult mode;
-    mode.name = m < options.names.size() ? options.names[m] : "mode" + std::to_string(m + 1);
+    mode.name = name_of(m);
+    const std::size_t kind = kind_of(m);
     mode.band = bands[m];
     mode.peak_relative_psd = peaks[m].relative_psd;
     mode.response = std::move(responses[m]);
@@ -114,9 +126,9 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     const double t0 = series.t.front();
     try {
       // The paper's method: windows, extrema, frequency, envelope.
-      mode.frequency_window = choose_window(given_frequency_window, default_frequency_window(m, f_peak, second_hz),
+      mode.frequency_window = choose_window(given_frequency_window, default_frequency_window(kind, f_peak, second_hz),
                                             run, usable_end, mode.name + " frequency", mode.warnings);
-      mode.fit_window = choose_window(given_fit_window, default_fit_window(m, f_peak, second_hz), run, usable_end,
+      mode.fit_window = choose_window(given_fit_window, default_fit_window(kind, f_peak, second_hz), run, usable_end,
                                       mode.name + " fit", mode.warnings);
       const auto freq_extrema = find_extrema(mode.response, t0, series.dt, mode.frequency_window.begin,
                                              mode.frequency_window.end, chatter_gap);

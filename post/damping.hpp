@@ -41,7 +41,8 @@ struct AnalysisOptions {
 };
 
 /// The paper's default windows for the mode at `index` (0: first bending, 1: first torsion; higher modes take the
-/// torsion windows scaled by f_torsion / f). Frequency windows p. 8, fit windows p. 9.
+/// torsion windows scaled by f_torsion / f). Frequency windows p. 8, fit windows p. 9. analyse_modes passes 0 for a
+/// mode named "bending" and 1 for one named "torsion" wherever they sit in frequency order.
 Window default_frequency_window(std::size_t index, double frequency_hz, double second_mode_hz);
 Window default_fit_window(std::size_t index, double frequency_hz, double second_mode_hz);
 

@@ -2,7 +2,8 @@
 # synthetic reference runs in tests/data/post, written by make_reference.cpp).
 set(TAMALE_TEST_LIBS tamale::post)
 tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit.cpp test_compare.cpp)
-tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp)
+tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp)
+target_compile_definitions(tamale_post_verification PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(tamale_post_make_reference make_reference.cpp)
 target_link_libraries(tamale_post_make_reference PRIVATE tamale::post tamale::options tamale::warnings)
@@ -40,3 +41,27 @@ set_tests_properties(post_cli_modes_table2_layout PROPERTIES LABELS cli
 add_test(NAME post_cli_damping_table4_layout COMMAND ${post_cli} damping --vacuum ${post_data}/reference-run --flow ${post_data}/reference-flow)
 set_tests_properties(post_cli_damping_table4_layout PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "zeta_a = zeta_tot - zeta_v \\(eq. 22\\) \\| 0.0013[0-9]* [^|]*\\| 0.00[45]")
+
+# A real solver run (tests/data/solver-reference, see its README.md): the chain finds bending and torsion and exits
+# 0; with every peak kept (the original failure: a weak high mode aborted the analysis) it still exits 0.
+set(solver_reference ${PROJECT_SOURCE_DIR}/tests/data/solver-reference)
+post_cli_test(solver_reference_modes 0 modes ${solver_reference} --names bending,torsion)
+post_cli_test(solver_reference_every_peak 0 modes ${solver_reference} --names bending,torsion --min-peak 0)
+add_test(NAME post_cli_solver_reference_table2 COMMAND ${post_cli} modes ${solver_reference} --names bending,torsion)
+set_tests_properties(post_cli_solver_reference_table2 PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "\\| 0 \\| 11[0-9][0-9][.0-9]* \\| [0-9.]+ \\| 2[6-9][0-9][0-9][.0-9]* \\| [0-9.]+ \\|")
+
+# A fresh solver run held against the stored reference: the same frozen case for 1.1 ms (~7 s on one core), its
+# histories over t <= 1 ms (the last sample of a run follows a step clipped to end_s, so it is left out) within
+# rtol 1e-6 of each column's largest |value| (atol 1e-12). Same binary: identical to the CSV's 10 digits;
+# the tolerance allows for another compiler or CPU (FMA, libm), while a 1e-3 change of hourglass_q moves the tip
+# history by 1.4e-4 of its maximum and fails. See tests/data/solver-reference/README.md.
+if(TARGET tamale)
+  set(fresh ${PROJECT_BINARY_DIR}/tests/solver-reference-fresh)
+  add_test(NAME post_solver_reference_compare
+    COMMAND sh -c "rm -rf \"$2\" && \"$0\" run \"$3/case.toml\" -o \"$2\" -q --threads 1 --set time.end_s=0.0011 && \"$1\" compare \"$3\" \"$2\" --rtol 1e-6 --atol 1e-12 --t-end 0.001 --history-only"
+            $<TARGET_FILE:tamale> ${post_cli} ${fresh} ${solver_reference})
+  set_tests_properties(post_solver_reference_compare PROPERTIES LABELS "cli;verification" TIMEOUT 120
+    ENVIRONMENT OMP_NUM_THREADS=1)
+  add_dependencies(tamale_post_verification tamale)
+endif()
