@@ -178,6 +178,9 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
       mode.warnings.push_back("matrix pencil pole at " + format(mode.alt.frequency_hz) +
                               " Hz differs from the spectral peak " + format(f_peak) + " Hz by more than " +
                               format(allowed) + " Hz: zeta_alt may belong to another pole");
+    if (!(mode.fit.zeta > 0))
+      mode.warnings.push_back("envelope zeta " + format(mode.fit.zeta) +
+                              " <= 0: the extrema do not decay in the fit window (too short a window, or beating)");
     const double combined = std::hypot(mode.fit.zeta_std, std::isfinite(mode.alt.zeta_std) ? mode.alt.zeta_std : 0.0);
     if (std::abs(mode.fit.zeta - mode.alt.zeta) > options.disagreement_factor * combined)
       mode.warnings.push_back("zeta estimates disagree: envelope " + format(mode.fit.zeta) + " +- " +
@@ -241,6 +244,12 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     // Paper p. 8: the impulse is short, so both runs start from the same amplitude; the first pass estimates it, the
     // second fits zeta alone with A fixed at the mean.
     d.amplitude_fixed = 0.5 * (d.vacuum.fit.amplitude + d.flow.fit.amplitude);
+    // The second pass rests on that: first-pass amplitudes far apart mean different impulses (or a poor fit).
+    const double spread = std::abs(d.vacuum.fit.amplitude - d.flow.fit.amplitude) / d.amplitude_fixed;
+    if (spread > options.amplitude_mismatch)
+      d.warnings.push_back("first-pass amplitudes differ by " + format(std::round(100 * spread)) +
+                           " % (vacuum " + format(d.vacuum.fit.amplitude) + ", flow " + format(d.flow.fit.amplitude) +
+                           "): the fixed-A second pass assumes the same impulse in both runs (paper p. 8)");
     d.vacuum_fixed = fit_envelope_fixed_amplitude(d.vacuum.fit_extrema, d.vacuum.fit.omega_n, d.amplitude_fixed);
     d.flow_fixed = fit_envelope_fixed_amplitude(d.flow.fit_extrema, d.flow.fit.omega_n, d.amplitude_fixed);
     d.zeta_aero = d.flow_fixed.zeta - d.vacuum_fixed.zeta;  // eq. (22): zeta_a = zeta_tot - zeta_v

@@ -38,6 +38,10 @@ struct AnalysisOptions {
   /// resolution 1/T (the peak is refined well below it on a clean mode; a larger gap means the band holds beating
   /// or a second mode, or the window sees a different frequency than the whole record).
   double peak_mismatch_resolutions = 0.25;
+  /// damping: warn if the two runs' first-pass A differ by more than this fraction of their mean (the paper fixes
+  /// A at the mean because both runs get the same impulse; aerodynamic damping during the 0.1 ms impulse changes
+  /// A by well under this).
+  double amplitude_mismatch = 0.2;
 };
 
 /// The paper's default windows for the mode at `index` (0: first bending, 1: first torsion; higher modes take the
