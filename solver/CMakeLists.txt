@@ -11,6 +11,7 @@ add_library(tamale_solver
   ale/topology.cpp
   ale/advect.cpp
   io/flow_config.cpp
+  time/dynamic_relaxation.cpp
 )
 add_library(tamale::solver ALIAS tamale_solver)
 target_link_libraries(tamale_solver

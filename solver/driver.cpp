@@ -15,6 +15,8 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/generators.hpp"
+#include "solver/time/dynamic_relaxation.hpp"
+#include "solver/time/impulse.hpp"
 #include "solver/time/time_step.hpp"
 #include "tamale_version.hpp"
 
@@ -32,14 +34,6 @@ Index single_node(const HexMesh& mesh, const std::string& name) {
   if (s.size() != 1)
     throw InputError("mesh node set '" + name + "' must hold exactly one node (it has " + std::to_string(s.size()) + ")");
   return s.front();
-}
-
-// Fraction of the load interval [t − ½Δt^{n−1}, t + ½Δt^n] of level n that lies inside the impulse [0, T]: weighting
-// the force this way delivers exactly f·T whatever the time steps.
-double impulse_weight(double t, double dt_prev, double dt, double duration) {
-  const double a = t - 0.5 * dt_prev, b = t + 0.5 * dt;
-  const double overlap = std::max(0.0, std::min(b, duration) - std::max(a, 0.0));
-  return b > a ? overlap / (b - a) : 0.0;
 }
 
 std::string csv_number(double v) {
@@ -239,37 +233,22 @@ RunSummary BladeStudy::run(const fs::path& out) {
     rr.ran = true;
     std::ofstream rcsv(temp_path(out / "relax.csv"));
     rcsv << "t,step,energy_kinetic,tip_le_normal\n";
-    double t = 0, dt_prev = 0, last_ke = 0, peak_max = 0;
-    long step = 0;
     progress.start_phase(0.0);
-    while (t < config_.relax.max_time_s) {
-      const double dt = tc.next(s.stable_dt(), dt_prev, t, config_.relax.max_time_s);
-      if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) fail("relaxation", step, t, "");
-      t += dt;
-      dt_prev = dt;
-      ++step;
-      const double ke = s.last_work().kinetic;
-      if (step % 20 == 0) rcsv << csv_number(t) << ',' << step << ',' << csv_number(ke) << ',' << csv_number(probes_.normal_displacement(s.nodes(), probes_.le)) << '\n';
-      if (ke < last_ke) {  // past a kinetic-energy peak: stop the blade there
-        peak_max = std::max(peak_max, last_ke);
-        ++rr.stops;
-        rr.final_peak_ratio = last_ke / peak_max;
-        s.stop_motion();
-        last_ke = 0;
-        if (rr.stops >= config_.relax.min_stops && rr.final_peak_ratio < config_.relax.tolerance) {
-          rr.converged = true;
-          break;
-        }
-      } else {
-        last_ke = ke;
-      }
-      progress.report("relax", t, config_.relax.max_time_s, step, dt);
-    }
+    bool ok = true;
+    const RelaxationResult res = relax_dynamically(s, tc, config_.relax, ok, [&](double t, long step) {
+      if (step % 20 == 0)
+        rcsv << csv_number(t) << ',' << step << ',' << csv_number(s.last_work().kinetic) << ','
+             << csv_number(probes_.normal_displacement(s.nodes(), probes_.le)) << '\n';
+      progress.report("relax", t, config_.relax.max_time_s, step, s.stable_dt());
+    });
+    if (!ok) fail("relaxation", res.steps, res.time_s, "");
     rcsv.close();
     commit_file(out / "relax.csv");
-    rr.steps = step;
-    rr.time_s = t;
-    s.stop_motion();
+    rr.converged = res.converged;
+    rr.stops = res.stops;
+    rr.steps = res.steps;
+    rr.time_s = res.time_s;
+    rr.final_peak_ratio = res.final_peak_ratio;
     rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
     rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
     rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
@@ -296,7 +275,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
   const std::string history_tmp = temp_path(history_path).string();
   std::ofstream hist(history_tmp);
   hist << "# tamale history v1\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
-       << "\n# rpm: " << config_.rotor.rpm << "\n# impulse_mode: " << to_string(config_.impulse.mode)
+       << "\n# medium: vacuum\n# rpm: " << config_.rotor.rpm << "\n# impulse_mode: " << to_string(config_.impulse.mode)
        << "\n# hourglass: " << to_string(config_.structure.hourglass) << "\n# hourglass_q: " << config_.structure.hourglass_q
        << "\n# sample_interval_s: " << config_.output.history_interval_s << "\n";
   hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"

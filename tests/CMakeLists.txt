@@ -6,8 +6,10 @@ function(tamale_add_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE GTest::gtest_main tamale::options tamale::warnings ${TAMALE_TEST_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       DISCOVERY_TIMEOUT 60)
+  # One OpenMP thread per test process: ctest runs tests side by side, and oversubscribed OpenMP barriers are slow.
+  # Tests of threading ask for their thread count explicitly (tamale run --threads N).
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 if(TAMALE_BUILD_SOLVER)

@@ -13,10 +13,17 @@
 
 namespace tamale {
 
+/// Below this many items a loop runs on one thread: a parallel region and its barriers cost microseconds, more than
+/// the work of a few hundred nodes, and far more when the cores are oversubscribed. Serial and threaded execution
+/// visit the same colours and chunks in the same order, so results do not depend on this switch.
+inline constexpr Index kMinParallelItems = 512;
+
 /// Calls body(e) for every element of the colouring; elements of one colour run concurrently.
 template <class Body>
 void for_each_colored_element(const Coloring& coloring, Body&& body) {
-#pragma omp parallel
+  Index total = 0;
+  for (int c = 0; c < coloring.num_colors(); ++c) total += coloring.size(c);
+#pragma omp parallel if (total >= kMinParallelItems)
   for (int c = 0; c < coloring.num_colors(); ++c) {
     const Index n = coloring.size(c);
 #pragma omp for schedule(static)
@@ -27,7 +34,7 @@ void for_each_colored_element(const Coloring& coloring, Body&& body) {
 /// Calls body(i) for i in [0, n) concurrently.
 template <class Body>
 void parallel_for(Index n, Body&& body) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (Index i = 0; i < n; ++i) body(i);
 }
 
@@ -41,7 +48,7 @@ template <int N, class Body>
 std::array<double, N> deterministic_sum(Index n, std::vector<std::array<double, N>>& scratch, Body&& body) {
   const Index nchunks = (n + kReductionChunk - 1) / kReductionChunk;
   if (scratch.size() < static_cast<std::size_t>(nchunks)) scratch.resize(nchunks);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nchunks > 1)
   for (Index c = 0; c < nchunks; ++c) {
     std::array<double, N> acc{};
     const Index end = std::min(n, (c + 1) * kReductionChunk);

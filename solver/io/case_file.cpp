@@ -198,10 +198,12 @@ std::string CaseReader::choice(const std::string& key, const std::string& def, c
                                const std::string& doc) {
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
-  docs_.push_back({key, "string", "\"" + def + "\"", list, "", doc});
+  docs_.push_back({key, "string", def.empty() ? "required" : "\"" + def + "\"", list, "", doc});
   const auto* n = static_cast<const toml::node*>(lookup(key));
-  std::string v = def;
-  if (n) {
+  std::string v = def.empty() ? choices.front() : def;
+  if (!n) {
+    if (def.empty()) error(key, "is required (one of: " + list + ")");
+  } else {
     if (auto s = n->value<std::string>(); s && n->is_string()) {
       v = *s;
       bool ok = false;

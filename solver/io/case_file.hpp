@@ -39,6 +39,7 @@ class CaseReader {
                 const std::string& doc);
   long integer(const std::string& key, std::optional<long> def, long min, long max, const std::string& doc);
   bool boolean(const std::string& key, bool def, const std::string& doc);
+  /// An empty `def` makes the key required.
   std::string choice(const std::string& key, const std::string& def, const std::vector<std::string>& choices,
                      const std::string& doc);
   std::string string(const std::string& key, std::optional<std::string> def, const std::string& doc);

@@ -34,7 +34,7 @@ StudyConfig read_config(CaseReader& r) {
   c.title = r.string("title", std::string(), "a one-line description of the study");
 
   c.rotor.blades = static_cast<int>(r.integer("rotor.blades", 18, 1, 1000, "blade count (pitch angle 2π/N)"));
-  c.rotor.rpm = r.number("rotor.rpm", 0.0, 0.0, 2e5, "rev/min", "rotation speed about the +z (machine) axis");
+  c.rotor.rpm = r.number("rotor.rpm", std::nullopt, 0.0, 2e5, "rev/min", "rotation speed about the +z (machine) axis");
 
   BladeConfig& b = c.blade;
   b.hub_radius = r.number("blade.hub_radius", 0.117, 1e-4, 100, "m", "hub radius (clamped blade root)");
@@ -76,7 +76,7 @@ StudyConfig read_config(CaseReader& r) {
   s.shock_q_quadratic = r.number("structure.shock_q_quadratic", 1.5, 0, 10, "", "quadratic shock-viscosity coefficient");
 
   ImpulseConfig& im = c.impulse;
-  const std::string mode = r.choice("impulse.mode", "bending", {"bending", "torsion", "both", "none"},
+  const std::string mode = r.choice("impulse.mode", "", {"bending", "torsion", "both", "none"},
                                     "impulse shape: eq. (20) bending, eq. (21) torsion, both at once, or none");
   im.mode = mode == "torsion" ? ImpulseMode::Torsion : mode == "both" ? ImpulseMode::Both : mode == "none" ? ImpulseMode::None : ImpulseMode::Bending;
   im.force_n = r.number("impulse.force_n", 5.0, 0, 1e9, "N", "peak nodal force f of eqs. (20)-(21)");
@@ -91,7 +91,7 @@ StudyConfig read_config(CaseReader& r) {
   rx.min_stops = static_cast<int>(r.integer("relax.min_stops", 3, 1, 10000, "least number of kinetic-energy stops"));
 
   TimeConfig& t = c.time;
-  t.end_s = r.number("time.end_s", 0.01, 0, 1e3, "s", "simulated time after the impulse starts");
+  t.end_s = r.number("time.end_s", std::nullopt, 0, 1e3, "s", "simulated time after the impulse starts");
   t.cfl = r.number("time.cfl", 0.9, 1e-3, 1.0, "", "safety factor on the Lagrangian time-step limit");
   t.dt_max_s = r.number("time.dt_max_s", 1e-5, 1e-15, 1, "s", "largest time step");
   t.growth = r.number("time.growth", 1.1, 1.0, 10.0, "", "largest ratio of consecutive time steps");

@@ -8,6 +8,7 @@
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
+#include <vtkObject.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStringArray.h>
@@ -26,6 +27,9 @@ namespace tamale {
 HexMesh read_vtu(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw InputError(path.string() + ": mesh file does not exist");
   vtkNew<vtkXMLUnstructuredGridReader> reader;
+  // VTK would print its own multi-line diagnostics; we report one clear line instead.
+  vtkObject::GlobalWarningDisplayOff();
+  if (!reader->CanReadFile(path.c_str())) throw InputError(path.string() + ": not a VTK XML unstructured-grid (.vtu) file");
   reader->SetFileName(path.c_str());
   reader->Update();
   vtkUnstructuredGrid* grid = reader->GetOutput();

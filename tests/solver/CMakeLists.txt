@@ -1,1 +1,12 @@
-# placeholder until the solver tests land
+# Solver tests: unit (one-piece behaviour), verification (physics against independent answers), cli.
+set(TAMALE_TEST_LIBS tamale::solver_io)
+tamale_add_test(tamale_solver_unit unit
+  hex8_test.cpp coloring_test.cpp case_file_test.cpp time_test.cpp stress_update_test.cpp mesh_io_test.cpp)
+tamale_add_test(tamale_solver_verification verification mechanics_test.cpp)
+tamale_add_test(tamale_solver_cli cli cli_test.cpp)
+target_compile_definitions(tamale_solver_cli PRIVATE TAMALE_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                           TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(tamale_solver_cli tamale)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fluid/CMakeLists.txt)
+  add_subdirectory(fluid)
+endif()

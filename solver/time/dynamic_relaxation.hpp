@@ -1,0 +1,25 @@
+// Dynamic relaxation to a steady state by kinetic-energy damping: the paper's blade "numerically stopped at several
+// instants" (p. 6). The motion runs undamped; each time the kinetic energy passes a peak, every velocity is zeroed.
+// Converged when a peak falls below `tolerance` times the largest peak (after at least `min_stops` stops).
+#pragma once
+#include <functional>
+
+#include "solver/io/config.hpp"
+#include "solver/lagrange/lagrange_step.hpp"
+#include "solver/time/time_step.hpp"
+
+namespace tamale {
+
+struct RelaxationResult {
+  bool converged = false;
+  int stops = 0;
+  long steps = 0;
+  double time_s = 0, final_peak_ratio = 0;
+};
+
+/// Relaxes with zero external load. `on_step(t, step)` is called after each step (progress, history); the solver
+/// ends at rest. Returns false in `ok` if an element failed (the solver's `cur` then holds the last good state).
+RelaxationResult relax_dynamically(LagrangeSolver& solver, const TimeStepController& tc, const RelaxConfig& config,
+                                   bool& ok, const std::function<void(double, long)>& on_step = {});
+
+}  // namespace tamale

@@ -1,0 +1,90 @@
+// Case files: overrides, and every kind of bad input reported with file, line and key before any work is done.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "solver/core/error.hpp"
+#include "solver/io/case_file.hpp"
+#include "solver/io/config.hpp"
+
+using namespace tamale;
+
+namespace {
+
+std::string write_case(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("tamale_case_" + name + ".toml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const char* kGood = R"(title = "t"
+[rotor]
+rpm = 20000
+[impulse]
+mode = "bending"
+[time]
+end_s = 0.001
+)";
+
+std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
+  try {
+    CaseReader r(path, sets);
+    read_config(r);
+    r.finish();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CaseFile, ReadsValuesDefaultsAndOverrides) {
+  const std::string p = write_case("good", kGood);
+  CaseReader r(p, {"rotor.rpm=10000", "impulse.mode=torsion", "structure.hourglass_q=0.05", "mesh.refine_span=2"});
+  const StudyConfig c = read_config(r);
+  r.finish();
+  EXPECT_EQ(c.rotor.rpm, 10000);
+  EXPECT_EQ(c.impulse.mode, ImpulseMode::Torsion);
+  EXPECT_EQ(c.structure.hourglass_q, 0.05);
+  EXPECT_EQ(c.mesh.refine_span, 2);
+  EXPECT_EQ(c.structure.material.youngs_modulus, 206e9);  // default
+  EXPECT_EQ(r.resolved()["rotor"]["rpm"], 10000.0);
+  EXPECT_EQ(r.sha256().size(), 64u);
+}
+
+TEST(CaseFile, UnknownKeyNamesFileLineAndKey) {
+  const std::string p = write_case("unknown", std::string(kGood) + "[blade]\nchrod_tip = 0.03\n");
+  const std::string e = error_of(p);
+  EXPECT_NE(e.find(p + ":9: key 'blade.chrod_tip': unknown key"), std::string::npos) << e;
+}
+
+TEST(CaseFile, WrongTypeAndOutOfRangeAndMissingAreAllReportedAtOnce) {
+  const std::string p = write_case("bad", "[rotor]\nrpm = \"fast\"\nblades = 0\n[structure]\nhourglass_q = 7\n");
+  const std::string e = error_of(p);
+  EXPECT_NE(e.find(p + ":2: key 'rotor.rpm': expected a number"), std::string::npos) << e;
+  EXPECT_NE(e.find(p + ":3: key 'rotor.blades': value 0 is out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find(p + ":5: key 'structure.hourglass_q': value 7 is out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'impulse.mode': is required"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'time.end_s': is required"), std::string::npos) << e;
+}
+
+TEST(CaseFile, BadChoiceAndBadOverrideNameTheCommandLine) {
+  const std::string p = write_case("choice", kGood);
+  const std::string e = error_of(p, {"impulse.mode=twist"});
+  EXPECT_NE(e.find("command line (--set impulse.mode=twist): key 'impulse.mode': 'twist' is not one of"), std::string::npos) << e;
+  EXPECT_THROW(CaseReader(p, {"no_equals_sign"}), InputError);
+}
+
+TEST(CaseFile, SyntaxErrorNamesTheLine) {
+  const std::string p = write_case("syntax", "[rotor]\nrpm = = 3\n");
+  try {
+    CaseReader r(p, {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(p + ":2:"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CaseFile, MissingFileIsAnInputError) { EXPECT_THROW(CaseReader("/nonexistent/case.toml", {}), InputError); }
