@@ -31,3 +31,6 @@ target_link_libraries(tamale_solver_io
 
 add_executable(tamale app/main.cpp)
 target_link_libraries(tamale PRIVATE tamale::solver_io CLI11::CLI11 tamale::warnings)
+
+# flow (issue 5): fluid-passage mesh generators
+target_sources(tamale_solver PRIVATE mesh/fluid_generators.cpp)

@@ -1,8 +1,10 @@
-// FlowStudy: a gas run on a box (verification cases), run-directory output (docs/run-directory.md).
+// FlowStudy: a gas run on a box (verification cases) or an annular sector of one blade passage, run-directory output
+// (docs/run-directory.md).
 #include "solver/flow_driver.hpp"
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -15,6 +17,7 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/line_probe.hpp"
 #include "solver/io/vtu_io.hpp"
+#include "solver/mesh/fluid_generators.hpp"
 #include "solver/mesh/generators.hpp"
 #include "solver/time/time_step.hpp"
 #include "tamale_version.hpp"
@@ -68,12 +71,64 @@ void face_flow(const LagrangeSolver& s, const std::vector<FaceRef>& faces, doubl
   pt = w > 0 ? wpt / w : 0.0;
 }
 
+// Piecewise-linear interpolation of (xs, ys) at x, constant beyond the ends.
+double interpolate(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  if (x <= xs.front()) return ys.front();
+  if (x >= xs.back()) return ys.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(xs.begin(), xs.end(), x) - xs.begin());
+  const double w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+  return (1 - w) * ys[i - 1] + w * ys[i];
+}
+
+// Outward unit normal per node of a face set: the normalised sum of the areas of its faces around the node.
+void face_set_normals(const HexMesh& m, const std::vector<FaceRef>& faces, std::vector<double>& nx, std::vector<double>& ny,
+                      std::vector<double>& nz) {
+  nx.assign(m.num_nodes(), 0.0);
+  ny.assign(m.num_nodes(), 0.0);
+  nz.assign(m.num_nodes(), 0.0);
+  for (const FaceRef& f : faces) {
+    const Index* nd = m.element_nodes(f.element);
+    Index q[4];
+    for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
+    const double d1[3] = {m.x[q[2]] - m.x[q[0]], m.y[q[2]] - m.y[q[0]], m.z[q[2]] - m.z[q[0]]};
+    const double d2[3] = {m.x[q[3]] - m.x[q[1]], m.y[q[3]] - m.y[q[1]], m.z[q[3]] - m.z[q[1]]};
+    const double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+    for (int j = 0; j < 4; ++j) {
+      nx[q[j]] += a[0];
+      ny[q[j]] += a[1];
+      nz[q[j]] += a[2];
+    }
+  }
+  for (Index i = 0; i < m.num_nodes(); ++i) {
+    const double len = std::sqrt(nx[i] * nx[i] + ny[i] * ny[i] + nz[i] * nz[i]);
+    if (len > 0) {
+      nx[i] /= len;
+      ny[i] /= len;
+      nz[i] /= len;
+    }
+  }
+}
+
 }  // namespace
 
 FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenance, bool quiet)
     : study_(std::move(study)), flow_(std::move(flow)), provenance_(std::move(provenance)), quiet_(quiet) {
   const FlowConfig& f = flow_;
-  mesh_ = generate_box(f.nx, f.ny, f.nz, f.lx, f.ly, f.lz);
+  const bool annulus = f.mesh_kind == "annulus";
+  AnnularSectorSpec sector;
+  if (annulus) {
+    sector.hub_radius = f.hub_radius;
+    sector.tip_radius = f.tip_radius;
+    sector.blades = f.blades;
+    sector.length = f.axial_length;
+    sector.radial = f.radial;
+    sector.pitchwise = f.pitchwise;
+    sector.axial = f.axial;
+    mesh_ = generate_annular_sector(sector);
+    sector_count_ = f.blades;
+  } else {
+    mesh_ = generate_box(f.nx, f.ny, f.nz, f.lx, f.ly, f.lz);
+  }
   mesh_.block_names = {"air"};
   FlowSetup setup;
   GasBlock b;
@@ -90,7 +145,14 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     const int axis = side[0] - 'x';
     for (Index n : mesh_.node_set(side)) bc.slip.add_plane(n, axis == 0, axis == 1, axis == 2);
   }
+  if (annulus) {  // slip hub and tip (paper p. 5), nodes kept on their cylinders
+    if (f.slip_hub)
+      for (Index n : mesh_.node_set("hub")) bc.slip.add_cylinder(n, f.hub_radius);
+    if (f.slip_tip)
+      for (Index n : mesh_.node_set("tip")) bc.slip.add_cylinder(n, f.tip_radius);
+  }
   std::vector<PeriodicSpec> specs;
+  if (annulus) specs.push_back({"periodic_low", "periodic_high", {sector_pitch(sector), {0, 0, 0}}});
   const double len[3] = {f.lx, f.ly, f.lz};
   for (char ch : f.periodic) {
     const int axis = ch - 'x';
@@ -112,11 +174,19 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     in.ux.assign(nn, f.inflow_velocity[0]);
     in.uy.assign(nn, f.inflow_velocity[1]);
     in.uz.assign(nn, f.inflow_velocity[2]);
-    const int axis = f.inflow_faces[0] - 'x';
-    const double sign = f.inflow_faces.substr(1) == "min" ? -1.0 : 1.0;
-    in.nx.assign(nn, axis == 0 ? sign : 0.0);
-    in.ny.assign(nn, axis == 1 ? sign : 0.0);
-    in.nz.assign(nn, axis == 2 ? sign : 0.0);
+    if (!f.profile_r.empty())  // radial profile (relative frame): u = u_z e_z + u_θ e_θ + u_r e_r at the node's radius
+      for (Index n : in.nodes) {
+        const double r = std::hypot(mesh_.x[n], mesh_.y[n]), cr = mesh_.x[n] / r, sr = mesh_.y[n] / r;
+        const double uz = interpolate(f.profile_r, f.profile_axial, r);
+        const double ut = interpolate(f.profile_r, f.profile_tangential, r);
+        const double ur = interpolate(f.profile_r, f.profile_radial, r);
+        in.ux[n] = ur * cr - ut * sr;
+        in.uy[n] = ur * sr + ut * cr;
+        in.uz[n] = uz;
+      }
+    face_set_normals(mesh_, in.faces, in.nx, in.ny, in.nz);
+    inflow_base_ = {in.ux, in.uy, in.uz};
+    for (const FaceRef& fr : in.faces) inflow_elements_.push_back(fr.element);
   }
   if (!f.outflow_faces.empty()) {
     bc.outflow.faces = mesh_.face_sets.at(f.outflow_faces);
@@ -132,8 +202,15 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     rho[k] = right ? f.rho_right : f.rho;
     e[k] = gas.energy(rho[k], right ? f.p_right : f.p);
   }
-  solver_->initialize_gas(rho, e, std::vector<double>(nn, f.velocity[0]), std::vector<double>(nn, f.velocity[1]),
-                          std::vector<double>(nn, f.velocity[2]));
+  std::vector<double> vx(nn, f.velocity[0]), vy(nn, f.velocity[1]), vz(nn, f.velocity[2]);
+  if (f.velocity_absolute) {  // u_rel = u_abs − Ω × x (Ω along +z)
+    const double omega = study_.rotor.omega();
+    for (Index i = 0; i < nn; ++i) {
+      vx[i] += omega * mesh_.y[i];
+      vy[i] -= omega * mesh_.x[i];
+    }
+  }
+  solver_->initialize_gas(rho, e, vx, vy, vz);
 }
 
 RunSummary FlowStudy::run(const fs::path& out) {
@@ -145,7 +222,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
   const TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
   const double omega = study_.rotor.omega();
   const FlowBoundaries& bc = s.boundaries();
-  const double sector = 1.0;  // a box: the whole domain (an annular sector would multiply by the blade count)
+  const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
   nlohmann::json run_json = {{"version", kVersion},          {"status", "running"},
                              {"kind", "flow"},               {"case_file", provenance_.case_file},
                              {"case_sha256", provenance_.case_sha256}, {"overrides", provenance_.overrides},
@@ -181,7 +258,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
   std::ofstream hist(history_tmp);
   hist << "# tamale history v1 (flow)\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# energy_total = internal + kinetic at t^{n+1/2} (compatible update)\n";
-  hist << "t,step,dt,mass,energy_internal,energy_kinetic,energy_total,ke_loss_remap,mdot_in,mdot_out,pt_in,pt_out,pt_ratio\n";
+  hist << "t,step,dt,mass,energy_internal,energy_kinetic,energy_total,ke_loss_remap,mdot_in,mdot_out,pt_in,pt_out,pt_ratio,p_exit\n";
   double ke_loss = 0;
   auto sample = [&](double t, long step, double dt) {
     double mdot_in = 0, mdot_out = 0, pt_in = 0, pt_out = 0;
@@ -192,7 +269,8 @@ RunSummary FlowStudy::run(const fs::path& out) {
     const double ie = s.gas_internal_energy(), ke = s.kinetic_energy();
     hist << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
          << num(ke) << ',' << num(ie + ke) << ',' << num(ke_loss) << ',' << num(mdot_in) << ',' << num(mdot_out) << ','
-         << num(pt_in) << ',' << num(pt_out) << ',' << num(pt_in > 0 ? pt_out / pt_in : 0.0) << '\n';
+         << num(pt_in) << ',' << num(pt_out) << ',' << num(pt_in > 0 ? pt_out / pt_in : 0.0) << ','
+         << num(bc.outflow.pressure) << '\n';
   };
   // Line probes: every requested time (the end time when none) lands on a step boundary via the step controller.
   std::vector<std::pair<double, int>> probe_times;
@@ -224,6 +302,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
     double dt = tc.next(s.stable_dt(), dt_prev, t, t_end);
     if (next_probe < probe_times.size() && t + dt > probe_times[next_probe].first && probe_times[next_probe].first > t)
       dt = probe_times[next_probe].first - t;  // land on the probe time
+    if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(t + 0.5 * dt);
     if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) {
       hist.close();
       write_fields("last_good");
@@ -235,6 +314,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
       throw SimulationError(msg.str());
     }
     ke_loss += s.last_remap().kinetic_loss;
+    if (flow_.consistency) advance_consistency(dt);
     t += dt;
     dt_prev = dt;
     ++step;
@@ -254,9 +334,63 @@ RunSummary FlowStudy::run(const fs::path& out) {
   summary.steps = step;
   summary.wall_s = progress.elapsed();
   run_json["ke_loss_remap_J"] = ke_loss;
+  if (flow_.consistency) {
+    const ConsistencyState c = inflow_state();
+    run_json["consistency"] = {{"exit_pressure_Pa", bc.outflow.pressure},
+                               {"exit_pressure_initial_Pa", flow_.outflow_pressure},
+                               {"inflow_pressure_specified_Pa", bc.inflow.pressure},
+                               {"inflow_density_specified", bc.inflow.density},
+                               {"inflow_energy_specified", bc.inflow.energy},
+                               {"inflow_elements_density_mean", c.density},
+                               {"inflow_elements_energy_mean", c.energy},
+                               {"inflow_elements_pressure_mean_Pa", c.pressure},
+                               {"time_constant_s", flow_.consistency_time_s}};
+  }
   run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
   write_run_json("ok", "");
   return summary;
+}
+
+}  // namespace tamale
+
+namespace tamale {
+
+// u_in(t) = u_base + u' sin(2π f t) (−n): the disturbance moves the inflow face along its inward normal.
+void FlowStudy::apply_inflow_perturbation(double t) {
+  Inflow& in = solver_->boundaries().inflow;
+  const double du = flow_.inflow_perturbation * std::sin(2.0 * std::numbers::pi * flow_.inflow_perturbation_hz * t);
+  for (Index n : in.nodes) {
+    in.ux[n] = inflow_base_[0][n] - du * in.nx[n];
+    in.uy[n] = inflow_base_[1][n] - du * in.ny[n];
+    in.uz[n] = inflow_base_[2][n] - du * in.nz[n];
+  }
+}
+
+// Mean state of the elements along the inflow: density Σm/ΣV, energy Σ m e / Σ m (serial, fixed order).
+FlowStudy::ConsistencyState FlowStudy::inflow_state() const {
+  const LagrangeSolver& s = *solver_;
+  double m = 0, v = 0, me = 0;
+  for (Index e : inflow_elements_) {
+    m += s.elements().mass[e];
+    v += s.elements().cur.volume[e];
+    me += s.elements().mass[e] * s.elements().cur.energy[e];
+  }
+  ConsistencyState c;
+  c.density = m / v;
+  c.energy = me / m;
+  c.pressure = s.gas_blocks()[0].material.pressure(c.density, c.energy);
+  return c;
+}
+
+// Paper p. 6: "consistency is obtained by varying the static pressure at the exit until the average density and
+// internal energy of the elements along the inflow boundary match the specified density and energy". Two conditions,
+// one control: the loop matches their product, the pressure (γ−1) ρ̄ ē, to the specified (γ−1) ρ_in e_in, by the
+// integral control dp_exit/dt = (p_spec − p_inflow) / τ. A subsonic exit pressure change reaches the inflow after the
+// upstream transit L/(c − u); τ several times that keeps the loop from overshooting (τ = boundary.outflow.consistency_time_s).
+void FlowStudy::advance_consistency(double dt) {
+  Outflow& out = solver_->boundaries().outflow;
+  const double p_spec = solver_->boundaries().inflow.pressure;
+  out.pressure = std::max(1e-6 * p_spec, out.pressure + dt * (p_spec - inflow_state().pressure) / flow_.consistency_time_s);
 }
 
 }  // namespace tamale

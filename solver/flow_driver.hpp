@@ -1,7 +1,9 @@
-// A gas (flow) run on a box of hexahedra: mesh, boundaries and initial state from the case file, the time loop
+// A gas (flow) run on a box or an annular sector of hexahedra: mesh, boundaries and initial state from the case file, the time loop
 // (Lagrange step, relaxation, advection), history.csv with the gas diagnostics, line.csv probes, fields, run.json.
 #pragma once
+#include <array>
 #include <filesystem>
+#include <vector>
 
 #include "solver/driver.hpp"
 #include "solver/io/flow_config.hpp"
@@ -22,6 +24,15 @@ class FlowStudy {
   bool quiet_;
   HexMesh mesh_;
   std::unique_ptr<LagrangeSolver> solver_;
+  double sector_count_ = 1.0;                   ///< blade count N of an annular sector (1 for a box)
+  std::array<std::vector<double>, 3> inflow_base_;  ///< inflow velocity without the harmonic disturbance [m/s]
+  std::vector<Index> inflow_elements_;          ///< elements along the inflow (consistency loop)
+  struct ConsistencyState {
+    double density = 0, energy = 0, pressure = 0;
+  };
+  void apply_inflow_perturbation(double t);
+  ConsistencyState inflow_state() const;
+  void advance_consistency(double dt);
 };
 
 }  // namespace tamale

@@ -2,6 +2,7 @@
 #include "solver/ale/advect.hpp"
 
 #include <algorithm>
+#include <algorithm>
 #include <cmath>
 
 #include "solver/core/parallel.hpp"
@@ -323,10 +324,18 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
           const double d[3] = {xl[other] - xl[donor], yl[other] - yl[donor], zl[other] - zl[donor]};
           const double uo[3] = {uox_[other], uoy_[other], uoz_[other]};
           const double* l = vgrad_n_.data() + 9 * static_cast<std::size_t>(donor);
+          // Time-centred like the element fluxes: evaluated at the centroid of the volume the dual face sweeps, i.e.
+          // the face midpoint moved back by half the mesh displacement there (toward the donor): the fraction of d is
+          // ½(1 − ν), ν = −δ̄·d/|d|² the dual-face Courant number. The midpoint value (½ always, forward-Euler MUSCL)
+          // is stable only for ν ≤ ½: a Mach 2.5 column at CFL 0.9 blew up after 320 steps.
+          const double da[3] = {xr[a] - xl[a] + xr[c] - xl[c], yr[a] - yl[a] + yr[c] - yl[c], zr[a] - zl[a] + zr[c] - zl[c]};
+          const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          const double nu = dd > 0.0 ? -0.5 * (da[0] * d[0] + da[1] * d[1] + da[2] * d[2]) / dd : 0.0;
+          const double frac = 0.5 * (1.0 - std::clamp(nu, 0.0, 1.0));
           for (int r = 0; r < 3; ++r) {
             const double delta = uo[r] - u[r];
             const double up = 2.0 * (l[3 * r] * d[0] + l[3 * r + 1] * d[1] + l[3 * r + 2] * d[2]) - delta;
-            u[r] += 0.5 * van_leer(up, delta);
+            u[r] += frac * van_leer(up, delta);
           }
         }
         const double k2 = 0.5 * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);

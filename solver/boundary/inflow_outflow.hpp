@@ -4,6 +4,9 @@
 //   p_b = p_ref + ρ c (u − u_ref)·n      (n the outward normal),
 // the impedance of a plane wave leaving the domain (Engquist–Majda first order): a wave p' = ρc u'·n passes
 // without reflection. At the inflow only the normal velocity is freed; the tangential velocity stays prescribed.
+// The impedance term is a damper on each boundary node, −K (u·n − u_ref) n with K = Σ ¼ ρ c |A| over its faces; it is
+// integrated time-centred (Crank–Nicolson) in the velocity update: evaluated explicitly with u^{n+1/2}, as first
+// written, it made the boundary node (mass ½ρ A Δx) unstable at the CFL time step (a pulse blew up at the outlet).
 #pragma once
 #include <vector>
 
@@ -27,8 +30,16 @@ struct Outflow {
   std::vector<FaceRef> faces;
   double pressure = 0;                 ///< static exit pressure (adjusted by the consistency loop when on) [Pa]
   bool reflective = true;
-  std::vector<double> u_ref;           ///< per face: reference normal velocity of the non-reflecting condition [m/s]
   bool active() const { return !faces.empty(); }
+};
+
+/// The nodes of the non-reflecting faces and their plane-wave dampers (filled by the solver).
+struct ImpedanceNodes {
+  std::vector<Index> nodes;              ///< masters only (a slave's damper is folded onto its master)
+  std::vector<double> nx, ny, nz, u_ref; ///< per entry: outward unit normal, reference normal velocity [m/s]
+  std::vector<char> inflow;              ///< per entry: an inflow node (u_ref is then the prescribed u·n, read each step)
+  std::vector<double> k;                 ///< per entry: K = Σ ¼ ρ c |A| of this level [kg/s]
+  std::vector<Index> entry_of;           ///< per mesh node: its entry, or −1
 };
 
 /// Everything that constrains gas nodes or loads gas faces.
@@ -37,6 +48,7 @@ struct FlowBoundaries {
   SlipWalls slip;
   Inflow inflow;
   Outflow outflow;
+  ImpedanceNodes impedance;
   std::vector<char> is_slave;  ///< per node: periodic slave
 };
 

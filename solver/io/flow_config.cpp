@@ -18,19 +18,39 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.q_linear = r.number("fluid.q_linear", 0.1, 0, 10, "", "linear shock-viscosity coefficient");
   c.q_quadratic = r.number("fluid.q_quadratic", 1.0, 0, 10, "", "quadratic shock-viscosity coefficient");
   c.hourglass_q = r.number("fluid.hourglass_q", 0.05, 0, 1, "", "hourglass coefficient Q_hg of eq. (15) for the gas");
-  c.nx = static_cast<int>(r.integer("fluid.mesh.nx", 100, 1, 100000, "elements along x"));
-  c.ny = static_cast<int>(r.integer("fluid.mesh.ny", 1, 1, 100000, "elements along y"));
-  c.nz = static_cast<int>(r.integer("fluid.mesh.nz", 1, 1, 100000, "elements along z"));
-  c.lx = r.number("fluid.mesh.lx", 1.0, 1e-9, 1e6, "m", "box length along x");
-  c.ly = r.number("fluid.mesh.ly", 0.01, 1e-9, 1e6, "m", "box length along y");
-  c.lz = r.number("fluid.mesh.lz", 0.01, 1e-9, 1e6, "m", "box length along z");
+  c.mesh_kind = r.choice("fluid.mesh.kind", "box", {"box", "annulus"},
+                         "box: [0,lx]x[0,ly]x[0,lz]; annulus: a sector of one blade passage about +z (hub/tip slip, "
+                         "periodic sides, inflow at z = 0, outflow at z = length)");
+  if (c.mesh_kind == "annulus") {
+    c.hub_radius = r.number("fluid.mesh.hub_radius", 0.117, 1e-6, 1e3, "m", "annulus: hub radius");
+    c.tip_radius = r.number("fluid.mesh.tip_radius", 0.150, 1e-6, 1e3, "m", "annulus: tip radius");
+    if (!(c.tip_radius > c.hub_radius)) r.error("fluid.mesh.tip_radius", "must exceed fluid.mesh.hub_radius");
+    c.blades = static_cast<int>(r.integer("fluid.mesh.blades", 24, 1, 10000, "annulus: blade count N (pitch 2 pi / N)"));
+    c.axial_length = r.number("fluid.mesh.length", 0.05, 1e-9, 1e6, "m", "annulus: axial length");
+    c.radial = static_cast<int>(r.integer("fluid.mesh.radial", 4, 1, 100000, "annulus: elements hub to tip"));
+    c.pitchwise = static_cast<int>(r.integer("fluid.mesh.pitchwise", 8, 1, 100000, "annulus: elements across the pitch"));
+    c.axial = static_cast<int>(r.integer("fluid.mesh.axial", 20, 1, 100000, "annulus: elements along the axis"));
+    c.slip_hub = r.boolean("boundary.slip.hub", true, "annulus: slip wall on the hub cylinder");
+    c.slip_tip = r.boolean("boundary.slip.tip", true, "annulus: slip wall on the tip cylinder");
+  }
+  if (c.mesh_kind == "box") {
+    c.nx = static_cast<int>(r.integer("fluid.mesh.nx", 100, 1, 100000, "elements along x"));
+    c.ny = static_cast<int>(r.integer("fluid.mesh.ny", 1, 1, 100000, "elements along y"));
+    c.nz = static_cast<int>(r.integer("fluid.mesh.nz", 1, 1, 100000, "elements along z"));
+    c.lx = r.number("fluid.mesh.lx", 1.0, 1e-9, 1e6, "m", "box length along x");
+    c.ly = r.number("fluid.mesh.ly", 0.01, 1e-9, 1e6, "m", "box length along y");
+    c.lz = r.number("fluid.mesh.lz", 0.01, 1e-9, 1e6, "m", "box length along z");
+  }
   c.initial = r.choice("initial.kind", "uniform", {"uniform", "riemann"}, "initial state: uniform, or two states split at x = initial.split_x");
   c.rho = r.number("initial.density", 1.2, 0, inf, "kg/m^3", "density (left state of a Riemann problem)");
   c.p = r.number("initial.pressure", 101325, 0, inf, "Pa", "pressure (left state)");
   c.rho_right = r.number("initial.density_right", 0.125, 0, inf, "kg/m^3", "right density of a Riemann problem");
   c.p_right = r.number("initial.pressure_right", 0.1, 0, inf, "Pa", "right pressure of a Riemann problem");
   c.split_x = r.number("initial.split_x", 0.5, -inf, inf, "m", "diaphragm position of a Riemann problem");
-  c.velocity = r.numbers("initial.velocity", std::vector<double>{0, 0, 0}, 3, "m/s", "initial velocity (relative frame)");
+  c.velocity = r.numbers("initial.velocity", std::vector<double>{0, 0, 0}, 3, "m/s", "initial velocity (in initial.frame)");
+  c.velocity_absolute = r.choice("initial.frame", "relative", {"relative", "absolute"},
+                                 "frame of initial.velocity: relative (rotating with the rotor) or absolute "
+                                 "(the relative velocity is then initial.velocity - Omega x r)") == "absolute";
   if (!(c.rho > 0)) r.error("initial.density", "must be positive (a negative or zero density is not a gas state)");
   if (!(c.p > 0)) r.error("initial.pressure", "must be positive");
   if (c.initial == "riemann" && !(c.rho_right > 0)) r.error("initial.density_right", "must be positive");
@@ -41,8 +61,9 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.second_order = r.boolean("ale.second_order", true, "limited linear reconstruction in advection (false: donor cell)");
   c.slip = {};
   const std::vector<std::string> sides{"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"};
-  for (const auto& s : sides)
-    if (r.boolean("boundary.slip." + s, false, "slip wall on the box face set " + s)) c.slip.push_back(s);
+  if (c.mesh_kind == "box")
+    for (const auto& s : sides)
+      if (r.boolean("boundary.slip." + s, false, "slip wall on the box face set " + s)) c.slip.push_back(s);
   c.periodic = r.string("boundary.periodic", std::string(), "box directions made periodic, e.g. \"y\" or \"xyz\"");
   for (char ch : c.periodic)
     if (ch != 'x' && ch != 'y' && ch != 'z') r.error("boundary.periodic", "letters other than x, y, z");
@@ -50,13 +71,41 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.inflow_density = r.number("boundary.inflow.density", 1.2, 0, inf, "kg/m^3", "inflow density");
   c.inflow_pressure = r.number("boundary.inflow.pressure", 101325, 0, inf, "Pa", "inflow static pressure (gives the internal energy)");
   c.inflow_velocity = r.numbers("boundary.inflow.velocity", std::vector<double>{0, 0, 0}, 3, "m/s", "inflow velocity");
+  c.profile_r = r.numbers("boundary.inflow.profile_r", std::vector<double>{}, 0, "m",
+                          "annulus: radii of the inflow velocity profile (increasing; empty: uniform velocity)");
+  if (!c.profile_r.empty()) {
+    const std::size_t n = c.profile_r.size();
+    c.profile_axial = r.numbers("boundary.inflow.profile_axial", std::nullopt, n, "m/s", "axial velocity at profile_r");
+    c.profile_tangential = r.numbers("boundary.inflow.profile_tangential", std::vector<double>(n, 0.0), n, "m/s",
+                                     "tangential (e_theta, relative frame) velocity at profile_r");
+    c.profile_radial = r.numbers("boundary.inflow.profile_radial", std::vector<double>(n, 0.0), n, "m/s",
+                                 "radial velocity at profile_r");
+    if (c.mesh_kind != "annulus") r.error("boundary.inflow.profile_r", "a radial profile needs fluid.mesh.kind = \"annulus\"");
+    for (std::size_t i = 1; i < n; ++i)
+      if (!(c.profile_r[i] > c.profile_r[i - 1])) r.error("boundary.inflow.profile_r", "radii must increase strictly");
+  }
+  c.inflow_perturbation = r.number("boundary.inflow.perturbation", 0.0, 0, inf, "m/s",
+                                   "amplitude u' of a harmonic disturbance u' sin(2 pi f t) of the inflow normal velocity");
+  c.inflow_perturbation_hz = r.number("boundary.inflow.perturbation_hz", 0.0, 0, inf, "Hz", "its frequency f");
   c.inflow_reflective = r.boolean("boundary.inflow.reflective", true, "velocity held (paper); false: non-reflecting for plane waves");
   c.outflow_faces = r.string("boundary.outflow.faces", std::string(), "face set of the outflow (empty: none)");
   c.outflow_pressure = r.number("boundary.outflow.pressure", 101325, 0, inf, "Pa", "outflow static pressure");
   c.outflow_reflective = r.boolean("boundary.outflow.reflective", true, "pressure held (paper); false: non-reflecting for plane waves");
+  c.consistency = r.boolean("boundary.outflow.consistency", false,
+                            "paper p. 6: drive the exit pressure until the inflow elements' mean density and energy "
+                            "match the inflow specification (reported in run.json)");
+  c.consistency_time_s = r.number("boundary.outflow.consistency_time_s", 2e-4, 1e-12, 1e6, "s",
+                                  "time constant of the consistency loop: dp_exit/dt = (p_spec - p_inflow) / tau");
+  if (c.consistency && (c.inflow_faces.empty() || c.outflow_faces.empty()))
+    r.error("boundary.outflow.consistency", "needs both boundary.inflow.faces and boundary.outflow.faces");
+  const std::vector<std::string> annulus_sets{"inflow", "outflow", "hub", "tip"};
+  const auto& known = c.mesh_kind == "annulus" ? annulus_sets : sides;
+  const std::string listing = c.mesh_kind == "annulus" ? "inflow, outflow, hub, tip" : "xmin, xmax, ymin, ymax, zmin, zmax";
   for (const auto& [key, name] : {std::pair{"boundary.inflow.faces", c.inflow_faces}, std::pair{"boundary.outflow.faces", c.outflow_faces}})
-    if (!name.empty() && std::find(sides.begin(), sides.end(), name) == sides.end())
-      r.error(key, "the box mesh has no face set '" + name + "' (it has xmin, xmax, ymin, ymax, zmin, zmax)");
+    if (!name.empty() && std::find(known.begin(), known.end(), name) == known.end())
+      r.error(key, "the " + c.mesh_kind + " mesh has no face set '" + name + "' (it has " + listing + ")");
+  if (c.mesh_kind == "annulus" && !c.periodic.empty())
+    r.error("boundary.periodic", "the annulus pairs its periodic_low/periodic_high sides itself; leave this empty");
   if (!c.inflow_faces.empty() && !(c.inflow_density > 0)) r.error("boundary.inflow.density", "must be positive");
   if (!c.inflow_faces.empty() && !(c.inflow_pressure > 0)) r.error("boundary.inflow.pressure", "must be positive");
   if (!c.outflow_faces.empty() && !(c.outflow_pressure > 0)) r.error("boundary.outflow.pressure", "must be positive");

@@ -18,13 +18,19 @@ struct FlowConfig {
   bool enabled = false;            ///< case.kind == "flow"
   double gamma = 1.4, gas_constant = 287.0;
   double q_linear = 0.1, q_quadratic = 1.0, hourglass_q = 0.05;
-  // mesh: a box [0,lx]×[0,ly]×[0,lz] of nx×ny×nz hexahedra (face sets xmin … zmax)
+  // mesh: a box [0,lx]×[0,ly]×[0,lz] of nx×ny×nz hexahedra (face sets xmin … zmax), or an annular sector of one
+  // blade passage (solver/mesh/fluid_generators.hpp: face sets inflow, outflow, hub, tip, periodic_low/high)
+  std::string mesh_kind = "box";
   int nx = 100, ny = 1, nz = 1;
   double lx = 1, ly = 0.01, lz = 0.01;
+  double hub_radius = 0.117, tip_radius = 0.150, axial_length = 0.05;
+  int blades = 24, radial = 4, pitchwise = 8, axial = 20;
+  bool slip_hub = true, slip_tip = true;
   // initial state: uniform, or a Riemann problem split at x = split_x
   std::string initial = "uniform";
   double rho = 1.2, p = 101325, split_x = 0.5, rho_right = 0.125, p_right = 0.1;
   std::vector<double> velocity{0, 0, 0};
+  bool velocity_absolute = false;  ///< initial.frame = "absolute": `velocity` is absolute, relative = it − Ω × x
   // ALE
   bool ale = true, ke_to_internal = true, second_order = true;
   double relax = 1.0;
@@ -34,7 +40,16 @@ struct FlowConfig {
   std::string inflow_faces, outflow_faces;
   double inflow_density = 1.2, inflow_pressure = 101325, outflow_pressure = 101325;
   std::vector<double> inflow_velocity{0, 0, 0};
+  /// Radial inflow profile (annulus): piecewise linear in r through (profile_r[i], axial[i], tangential[i], radial[i]),
+  /// relative-frame velocity components along e_z, e_θ, e_r [m/s]; empty: the uniform inflow_velocity.
+  std::vector<double> profile_r, profile_axial, profile_tangential, profile_radial;
+  /// Harmonic disturbance of the inflow's axial (normal) velocity: u' sin(2π f t) [m/s], [Hz] (0: none).
+  double inflow_perturbation = 0, inflow_perturbation_hz = 0;
   bool inflow_reflective = true, outflow_reflective = true;
+  /// The paper's exit-pressure consistency loop (p. 6): the exit pressure is driven until the mean density and energy
+  /// of the inflow elements match the specified ones, dp_exit/dt = (p_spec − p_inflow_elements) / time constant.
+  bool consistency = false;
+  double consistency_time_s = 2e-4;
   std::vector<LineProbeConfig> lines;
 };
 

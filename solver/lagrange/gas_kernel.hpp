@@ -142,14 +142,16 @@ inline void gas_force_element(const GasKernelData& d, const GasBlock& b, Index e
   } else {
     for (int k = 0; k < 12; ++k) c[k] = 0.0;
   }
-  // Lagrangian limit (sound and q) and the advection limit ℓ/|u| with the element's mean velocity (p. 5).
+  // Lagrangian limit (sound and q) and the advection limit ℓ/|u|₁ with the element's mean velocity (p. 5).
   double ux = 0, uy = 0, uz = 0;
   for (int i = 0; i < 8; ++i) {
     ux += vx[i];
     uy += vy[i];
     uz += vz[i];
   }
-  const double speed = 0.125 * std::sqrt(ux * ux + uy * uy + uz * uz);
+  // |u_x| + |u_y| + |u_z| rather than |u|: the unsplit face-by-face remap has no corner transport, so it needs the sum
+  // of the directional Courant numbers below one (a diagonal flow at CFL 0.9 on |u| blew up).
+  const double speed = 0.125 * (std::fabs(ux) + std::fabs(uy) + std::fabs(uz));
   const double len = hex8::characteristic_length(g);
   const double div_u = 0.0;  // q is already in the state; its rate enters through the next Lagrange kernel
   double dt_e = estimate_stable_dt(len, cs, std::cbrt(volume), div_u, b.q_linear, b.q_quadratic);

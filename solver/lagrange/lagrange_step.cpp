@@ -92,6 +92,7 @@ bool LagrangeSolver::advance(double dt_half, double dt, double load) {
   advance_positions(dt_half, dt, load);
   if (!update_elements(dt, true)) return false;
   if (remapper_) {
+    turn_wall_velocities();
     if (flow_.ale.enabled && !advance_ale()) return false;
     compute_gas_forces(true);
     if (!reduce_dt_limits()) return false;
@@ -99,6 +100,22 @@ bool LagrangeSolver::advance(double dt_half, double dt, double load) {
   std::swap(nodes_.cur, nodes_.next);
   std::swap(elems_.cur, elems_.next);
   return true;
+}
+
+// Gas nodes sliding on a cylindrical wall: u^{n+1/2} was made tangent at x^n (eq. 17 with the wall); turned with the
+// node to x^{n+1} (the wall's normal reaction, which does no work, turns it). Done after the elemental energy update,
+// which used the untouched u^{n+1/2} (its F·ū at the wall is then exactly the tangential work), before the remap.
+// Without the turn, the projection at the next level cuts the wall velocity by cos δθ each step.
+void LagrangeSolver::turn_wall_velocities() {
+  NodeFields& n = nodes_;
+  flow_.boundaries.slip.apply_velocity_turn(n.cur.x.data(), n.cur.y.data(), n.next.x.data(), n.next.y.data(),
+                                            n.next.vx.data(), n.next.vy.data());
+  const PeriodicLinks& p = flow_.boundaries.periodic;
+  for (std::size_t k = 0; k < p.slave.size(); ++k) {
+    const Index m = p.master[k], s = p.slave[k];
+    n.next.vx[s] = p.cos_a[k] * n.next.vx[m] - p.sin_a[k] * n.next.vy[m];
+    n.next.vy[s] = p.sin_a[k] * n.next.vx[m] + p.cos_a[k] * n.next.vy[m];
+  }
 }
 
 // Eqs. (16)-(17): M' a^n = F^n (stress, hourglass, external, centripetal), u^{n+1/2} = u^{n-1/2} + Δt^{n-1/2} a^n,
@@ -119,6 +136,34 @@ void LagrangeSolver::advance_velocities(double dt_half, double load) {
     n.next.vy[i] = vy;
     n.next.vz[i] = n.cur.vz[i] + dt_half * az;
   });
+  // Non-reflecting faces: the plane-wave damper −K (ū·n − u_ref) n, ū = ½(u⁻ + u⁺) (inflow_outflow.hpp).
+  if (remapper_) {
+    const ImpedanceNodes& imp = flow_.boundaries.impedance;
+    const Inflow& in = flow_.boundaries.inflow;
+    for (std::size_t k = 0; k < imp.nodes.size(); ++k) {
+      const Index i = imp.nodes[k];
+      const double a = dt_half * imp.k[k] * n.inv_mass[i];
+      const double u_ref = imp.inflow[k] ? in.ux[i] * imp.nx[k] + in.uy[i] * imp.ny[k] + in.uz[i] * imp.nz[k] : imp.u_ref[k];
+      const double s_old = n.cur.vx[i] * imp.nx[k] + n.cur.vy[i] * imp.ny[k] + n.cur.vz[i] * imp.nz[k];
+      const double s_exp = n.next.vx[i] * imp.nx[k] + n.next.vy[i] * imp.ny[k] + n.next.vz[i] * imp.nz[k];
+      const double s_new = (s_exp - a * (0.5 * s_old - u_ref)) / (1.0 + 0.5 * a);
+      n.next.vx[i] += (s_new - s_exp) * imp.nx[k];
+      n.next.vy[i] += (s_new - s_exp) * imp.ny[k];
+      n.next.vz[i] += (s_new - s_exp) * imp.nz[k];
+    }
+  }
+  // Gas nodes on slip walls in a rotating frame: the Coriolis solve with the wall reaction (slip_wall.hpp).
+  if (remapper_ && omega != 0.0 && !flow_.boundaries.slip.empty())
+    flow_.boundaries.slip.advance_velocity_in_rotating_frame(
+        omega, dt_half, n.cur.x.data(), n.cur.y.data(),
+        [&](Index i, double (&a)[3]) noexcept {
+          double bx, by;
+          centripetal_acceleration(omega, n.cur.x[i], n.cur.y[i], bx, by);
+          a[0] = (n.fx[i] + n.hx[i] + load * n.ex[i]) * n.inv_mass[i] + bx;
+          a[1] = (n.fy[i] + n.hy[i] + load * n.ey[i]) * n.inv_mass[i] + by;
+          a[2] = (n.fz[i] + n.hz[i] + load * n.ez[i]) * n.inv_mass[i];
+        },
+        n.cur.vx.data(), n.cur.vy.data(), n.cur.vz.data(), n.next.vx.data(), n.next.vy.data(), n.next.vz.data());
 }
 
 // Clamped degrees of freedom (the blade hub: "fixed with zero acceleration", p. 6).
@@ -242,7 +287,7 @@ bool LagrangeSolver::reduce_dt_limits() {
   Index bad = std::numeric_limits<Index>::max();
   const Index ne = mesh_.num_elements();
   const double* lim = elems_.dt_limit.data();
-#pragma omp parallel for reduction(min : dtmin, bad) schedule(static)
+#pragma omp parallel for reduction(min : dtmin, bad) schedule(static) if (ne >= kMinParallelItems)
   for (Index e = 0; e < ne; ++e) {
     if (lim[e] < 0.0) bad = std::min(bad, e);
     dtmin = std::min(dtmin, lim[e] < 0.0 ? dtmin : lim[e]);
@@ -296,10 +341,10 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
     for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element(gd, b, e); });
   // Open boundaries: p_b on the face, ¼ of −p_b A per node (inflow only when non-reflecting: else its velocity is set).
   FlowBoundaries& bc = flow_.boundaries;
-  auto load_faces = [&](const std::vector<FaceRef>& faces, double p_ref, bool impedance, const std::vector<double>* u_ref,
-                        const Inflow* inflow) {
-    for (std::size_t k = 0; k < faces.size(); ++k) {
-      const FaceRef& f = faces[k];
+  ImpedanceNodes& imp = bc.impedance;
+  std::fill(imp.k.begin(), imp.k.end(), 0.0);
+  auto load_faces = [&](const std::vector<FaceRef>& faces, double p_ref, bool impedance) {
+    for (const FaceRef& f : faces) {
       const Index* nd = mesh_.element_nodes(f.element);
       Index q[4];
       for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
@@ -307,32 +352,26 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
       const double d2[3] = {at.x[q[3]] - at.x[q[1]], at.y[q[3]] - at.y[q[1]], at.z[q[3]] - at.z[q[1]]};
       const double a[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
                            0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
-      double pb = p_ref;
-      if (impedance) {
-        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        double un = 0, uref = 0;
-        for (int j = 0; j < 4; ++j) {
-          un += 0.25 * (at.vx[q[j]] * a[0] + at.vy[q[j]] * a[1] + at.vz[q[j]] * a[2]) / area;
-          if (inflow)
-            uref += 0.25 * (inflow->ux[q[j]] * a[0] + inflow->uy[q[j]] * a[1] + inflow->uz[q[j]] * a[2]) / area;
-        }
-        if (u_ref) uref = (*u_ref)[k];
+      for (int j = 0; j < 4; ++j) {
+        n.fx[q[j]] -= 0.25 * p_ref * a[0];
+        n.fy[q[j]] -= 0.25 * p_ref * a[1];
+        n.fz[q[j]] -= 0.25 * p_ref * a[2];
+      }
+      if (impedance) {  // the ρc(u − u_ref)·n part: a damper per node, integrated in advance_velocities
         const Index e = f.element;
         const double rho = elems_.mass[e] / st.volume[e];
         const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
-        const double c = flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
-        pb += rho * c * (un - uref);
-      }
-      for (int j = 0; j < 4; ++j) {
-        n.fx[q[j]] -= 0.25 * pb * a[0];
-        n.fy[q[j]] -= 0.25 * pb * a[1];
-        n.fz[q[j]] -= 0.25 * pb * a[2];
+        const double zc = rho * flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
+        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        for (int j = 0; j < 4; ++j) {
+          const Index m = bc.periodic.master_of.empty() ? q[j] : bc.periodic.master_of[q[j]];
+          if (imp.entry_of[m] >= 0) imp.k[imp.entry_of[m]] += 0.25 * zc * area;
+        }
       }
     }
   };
-  if (bc.inflow.active() && !bc.inflow.reflective) load_faces(bc.inflow.faces, bc.inflow.pressure, true, nullptr, &bc.inflow);
-  if (bc.outflow.active())
-    load_faces(bc.outflow.faces, bc.outflow.pressure, !bc.outflow.reflective, &bc.outflow.u_ref, nullptr);
+  if (bc.inflow.active() && !bc.inflow.reflective) load_faces(bc.inflow.faces, bc.inflow.pressure, true);
+  if (bc.outflow.active()) load_faces(bc.outflow.faces, bc.outflow.pressure, !bc.outflow.reflective);
   const PeriodicLinks& p = bc.periodic;
   for (std::size_t k = 0; k < p.slave.size(); ++k) {
     const Index m = p.master[k], sl = p.slave[k];
@@ -387,21 +426,56 @@ void LagrangeSolver::initialize_gas(const std::vector<double>& density, const st
   for (auto* v : {&nodes_.fx, &nodes_.fy, &nodes_.fz, &nodes_.hx, &nodes_.hy, &nodes_.hz}) std::fill(v->begin(), v->end(), 0.0);
   if (!update_elements(0.0, false))
     throw SimulationError("element " + std::to_string(failed_element_) + " is inverted or degenerate at t = 0");
-  // Outflow reference velocity of the non-reflecting condition: the initial normal velocity of each face.
-  Outflow& out = flow_.boundaries.outflow;
-  out.u_ref.assign(out.faces.size(), 0.0);
+  // Dampers of the non-reflecting faces: nodes (masters), area-weighted outward normals, reference normal velocity
+  // (outflow: the initial one; inflow: the prescribed one).
+  ImpedanceNodes& imp = flow_.boundaries.impedance;
+  imp = ImpedanceNodes{};
+  imp.entry_of.assign(nn, -1);
   const NodeState& c = nodes_.cur;
-  for (std::size_t k = 0; k < out.faces.size(); ++k) {
-    const Index* nd = mesh_.element_nodes(out.faces[k].element);
-    Index q[4];
-    for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[out.faces[k].face][j]];
-    const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
-    const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
-    double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
-    const double len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    for (int j = 0; j < 4; ++j)
-      out.u_ref[k] += 0.25 * (c.vx[q[j]] * a[0] + c.vy[q[j]] * a[1] + c.vz[q[j]] * a[2]) / len;
+  const PeriodicLinks& pl = flow_.boundaries.periodic;
+  auto add_faces = [&](const std::vector<FaceRef>& faces, const Inflow* inflow) {
+    for (const FaceRef& f : faces) {
+      const Index* nd = mesh_.element_nodes(f.element);
+      Index q[4];
+      for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
+      const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
+      const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
+      const double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+      for (int j = 0; j < 4; ++j) {
+        const Index m = pl.master_of.empty() ? q[j] : pl.master_of[q[j]];
+        if (m != q[j]) continue;  // a slave's faces load its master through K only (same axial normal)
+        if (imp.entry_of[m] < 0) {
+          imp.entry_of[m] = static_cast<Index>(imp.nodes.size());
+          imp.nodes.push_back(m);
+          imp.nx.push_back(0.0);
+          imp.ny.push_back(0.0);
+          imp.nz.push_back(0.0);
+          imp.u_ref.push_back(0.0);
+          imp.inflow.push_back(inflow ? 1 : 0);
+        }
+        const Index k = imp.entry_of[m];
+        imp.nx[k] += a[0];
+        imp.ny[k] += a[1];
+        imp.nz[k] += a[2];
+      }
+    }
+  };
+  if (flow_.boundaries.inflow.active() && !flow_.boundaries.inflow.reflective)
+    add_faces(flow_.boundaries.inflow.faces, &flow_.boundaries.inflow);
+  Outflow& out = flow_.boundaries.outflow;
+  if (out.active() && !out.reflective) add_faces(out.faces, nullptr);
+  const Inflow& in = flow_.boundaries.inflow;
+  for (std::size_t k = 0; k < imp.nodes.size(); ++k) {
+    const Index m = imp.nodes[k];
+    const double len = std::sqrt(imp.nx[k] * imp.nx[k] + imp.ny[k] * imp.ny[k] + imp.nz[k] * imp.nz[k]);
+    imp.nx[k] /= len;
+    imp.ny[k] /= len;
+    imp.nz[k] /= len;
+    const bool inflow = imp.inflow[k] != 0;
+    const double ux = inflow ? in.ux[m] : c.vx[m], uy = inflow ? in.uy[m] : c.vy[m], uz = inflow ? in.uz[m] : c.vz[m];
+    imp.u_ref[k] = ux * imp.nx[k] + uy * imp.ny[k] + uz * imp.nz[k];
   }
+  imp.k.assign(imp.nodes.size(), 0.0);
   // Level-0 pressure from the initial state, then the level-0 forces.
   for (const auto& b : flow_.blocks)
     for (Index e : b.elements)

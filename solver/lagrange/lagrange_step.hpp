@@ -86,6 +86,8 @@ class LagrangeSolver {
   void advance_positions(double dt_half, double dt, double load);
   /// Elemental update at t^{n+1} and the forces of the next step; `update_state` false only computes forces.
   bool update_elements(double dt, bool update_state);
+  /// Gas: velocities of nodes on cylindrical walls turned with the node (after the energy update).
+  void turn_wall_velocities();
   /// Gas: mesh relaxation and advection of the level just computed (into `next`).
   bool advance_ale();
   /// Gas: forces of the next level on the final mesh, boundary tractions, periodic folding.
