@@ -249,17 +249,20 @@ RunSummary BladeStudy::run(const fs::path& out) {
     rr.steps = res.steps;
     rr.time_s = res.time_s;
     rr.final_peak_ratio = res.final_peak_ratio;
+    rr.residual = res.residual;
     rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
     rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
     rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
     relax_json = {{"converged", rr.converged},     {"stops", rr.stops},
                   {"steps", rr.steps},             {"time_s", rr.time_s},
-                  {"final_peak_ratio", rr.final_peak_ratio}, {"tolerance", config_.relax.tolerance}};
+                  {"final_peak_ratio", rr.final_peak_ratio}, {"tolerance", config_.relax.tolerance},
+                  {"residual", rr.residual},     {"residual_tolerance", config_.relax.residual_tolerance}};
     run_json["steady_tip_normal_displacement_m"] = {
         {"leading_edge", rr.tip_normal_m[0]}, {"midchord", rr.tip_normal_m[1]}, {"trailing_edge", rr.tip_normal_m[2]}};
     std::ostringstream m;
     m << "relaxation: " << (rr.converged ? "converged" : "NOT converged") << " after " << rr.stops << " stops, "
-      << rr.steps << " steps, " << rr.time_s * 1e3 << " ms; peak ratio " << rr.final_peak_ratio << "; tip LE normal "
+      << rr.steps << " steps, " << rr.time_s * 1e3 << " ms; peak ratio " << rr.final_peak_ratio << ", residual "
+      << rr.residual << "; tip LE normal "
       << rr.tip_normal_m[0] * 100 << " cm";
     progress.message(m.str());
     if (!rr.converged) {

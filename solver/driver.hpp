@@ -41,7 +41,7 @@ struct RelaxReport {
   bool ran = false, converged = false;
   int stops = 0;
   long steps = 0;
-  double time_s = 0, final_peak_ratio = 0;
+  double time_s = 0, final_peak_ratio = 0, residual = 0;
   double tip_normal_m[3] = {0, 0, 0};  ///< steady LE, mid-chord, TE normal displacement (Table 3)
 };
 

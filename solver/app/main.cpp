@@ -37,10 +37,10 @@ Loaded load_case(const std::string& path, const std::vector<std::string>& sets) 
   return l;
 }
 
+// Documents the keys from the same declarations that read them (no validation: there is no file).
 void print_keys() {
   CaseReader reader;
   read_config(reader);
-  reader.finish();
   std::cout << "| key | type | default | range / choices | unit | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& d : reader.docs())
     std::cout << "| `" << d.key << "` | " << d.type << " | " << d.default_value << " | " << d.range << " | " << d.unit

@@ -37,17 +37,17 @@ StudyConfig read_config(CaseReader& r) {
   c.rotor.rpm = r.number("rotor.rpm", std::nullopt, 0.0, 2e5, "rev/min", "rotation speed about the +z (machine) axis");
 
   BladeConfig& b = c.blade;
-  b.hub_radius = r.number("blade.hub_radius", 0.117, 1e-4, 100, "m", "hub radius (clamped blade root)");
+  b.hub_radius = r.number("blade.hub_radius", 0.112, 1e-4, 100, "m", "hub radius (clamped blade root)");
   b.tip_radius = r.number("blade.tip_radius", 0.150, 1e-4, 100, "m", "tip radius");
-  b.chord_hub = r.number("blade.chord_hub", 0.030, 1e-5, 100, "m", "true chord at the hub");
-  b.chord_tip = r.number("blade.chord_tip", 0.030, 1e-5, 100, "m", "true chord at the tip");
-  b.stagger_hub_deg = r.number("blade.stagger_hub_deg", 35, -89, 89, "deg", "chord angle from axial at the hub");
-  b.stagger_tip_deg = r.number("blade.stagger_tip_deg", 58, -89, 89, "deg", "chord angle from axial at the tip");
-  b.camber_hub_deg = r.number("blade.camber_hub_deg", 25, -90, 90, "deg", "circular-arc camber angle at the hub");
-  b.camber_tip_deg = r.number("blade.camber_tip_deg", 5, -90, 90, "deg", "circular-arc camber angle at the tip");
-  b.thickness_hub = r.number("blade.thickness_hub", 0.0025, 1e-6, 10, "m", "maximum thickness at the hub");
-  b.thickness_tip = r.number("blade.thickness_tip", 0.0012, 1e-6, 10, "m", "maximum thickness at the tip");
-  b.edge_thickness_ratio = r.number("blade.edge_thickness_ratio", 0.3, 0.01, 1, "",
+  b.chord_hub = r.number("blade.chord_hub", 0.024, 1e-5, 100, "m", "true chord at the hub");
+  b.chord_tip = r.number("blade.chord_tip", 0.044, 1e-5, 100, "m", "true chord at the tip");
+  b.stagger_hub_deg = r.number("blade.stagger_hub_deg", 39, -89, 89, "deg", "chord angle from axial at the hub");
+  b.stagger_tip_deg = r.number("blade.stagger_tip_deg", 60, -89, 89, "deg", "chord angle from axial at the tip");
+  b.camber_hub_deg = r.number("blade.camber_hub_deg", 28, -90, 90, "deg", "circular-arc camber angle at the hub");
+  b.camber_tip_deg = r.number("blade.camber_tip_deg", 8, -90, 90, "deg", "circular-arc camber angle at the tip");
+  b.thickness_hub = r.number("blade.thickness_hub", 0.0021, 1e-6, 10, "m", "maximum thickness at the hub");
+  b.thickness_tip = r.number("blade.thickness_tip", 0.00067, 1e-6, 10, "m", "maximum thickness at the tip");
+  b.edge_thickness_ratio = r.number("blade.edge_thickness_ratio", 0.7, 0.01, 1, "",
                                     "leading/trailing-edge thickness over the maximum thickness");
   b.axial_position = r.number("blade.axial_position", 0.0, -100, 100, "m", "z of the mid-chord stacking line");
   if (b.tip_radius <= b.hub_radius) r.error("blade.tip_radius", "must exceed blade.hub_radius");
@@ -87,6 +87,8 @@ StudyConfig read_config(CaseReader& r) {
   RelaxConfig& rx = c.relax;
   rx.enabled = r.boolean("relax.enabled", true, "dynamic relaxation to the steady rotating state before the impulse (rpm > 0)");
   rx.tolerance = r.number("relax.tolerance", 1e-8, 1e-16, 1, "", "converged when a kinetic-energy peak is below this fraction of the largest");
+  rx.residual_tolerance = r.number("relax.residual_tolerance", 1e-3, 1e-12, 1, "",
+                                   "converged also needs |out-of-balance force| below this fraction of the centripetal load");
   rx.max_time_s = r.number("relax.max_time_s", 0.05, 0, 100, "s", "simulated-time budget of the relaxation (not converged by then: error)");
   rx.min_stops = static_cast<int>(r.integer("relax.min_stops", 3, 1, 10000, "least number of kinetic-energy stops"));
 

@@ -57,6 +57,7 @@ struct ImpulseConfig {
 struct RelaxConfig {
   bool enabled = true;      ///< dynamic relaxation to the steady rotating state before the impulse (rpm > 0 only)
   double tolerance = 1e-8;  ///< stop when a kinetic-energy peak falls below this fraction of the largest one
+  double residual_tolerance = 1e-3;  ///< ... and the out-of-balance force below this fraction of the load
   double max_time_s = 0.05;
   int min_stops = 3;
 };

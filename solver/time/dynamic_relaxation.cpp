@@ -2,8 +2,26 @@
 #include "solver/time/dynamic_relaxation.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "solver/boundary/rotating_frame.hpp"
 
 namespace tamale {
+
+double out_of_balance_ratio(const LagrangeSolver& s) {
+  const NodeFields& n = s.nodes();
+  double r2 = 0, p2 = 0;
+  for (Index i = 0; i < n.size(); ++i) {
+    double bx, by;
+    centripetal_acceleration(s.omega(), n.cur.x[i], n.cur.y[i], bx, by);
+    const double px = n.mass[i] * bx, py = n.mass[i] * by;
+    const double f[3] = {n.fx[i] + n.hx[i] + px, n.fy[i] + n.hy[i] + py, n.fz[i] + n.hz[i]};
+    for (int d = 0; d < 3; ++d)
+      if (!(n.fixed[i] >> d & 1u)) r2 += f[d] * f[d];
+    p2 += px * px + py * py;
+  }
+  return p2 > 0 ? std::sqrt(r2 / p2) : 0.0;
+}
 
 RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& tc, const RelaxConfig& c, bool& ok,
                                    const std::function<void(double, long)>& on_step) {
@@ -28,7 +46,8 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
       r.final_peak_ratio = last_ke / peak_max;
       s.stop_motion();
       last_ke = 0;
-      if (r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance) {
+      r.residual = out_of_balance_ratio(s);
+      if (r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance) {
         r.converged = true;
         break;
       }

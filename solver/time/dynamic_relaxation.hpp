@@ -1,6 +1,8 @@
 // Dynamic relaxation to a steady state by kinetic-energy damping: the paper's blade "numerically stopped at several
 // instants" (p. 6). The motion runs undamped; each time the kinetic energy passes a peak, every velocity is zeroed.
-// Converged when a peak falls below `tolerance` times the largest peak (after at least `min_stops` stops).
+// Converged when, at a stop, the kinetic-energy peak is below `tolerance` times the largest peak AND the out-of-balance
+// force is below `residual_tolerance` times the centripetal load (after at least `min_stops` stops). The force test is
+// the one that proves equilibrium: stops at small high-frequency peaks alone can pass the energy test early.
 #pragma once
 #include <functional>
 
@@ -15,7 +17,11 @@ struct RelaxationResult {
   int stops = 0;
   long steps = 0;
   double time_s = 0, final_peak_ratio = 0;
+  double residual = 0;  ///< |out-of-balance force| / |centripetal load| at the last stop
 };
+
+/// |Σ F| over the free degrees of freedom (stress, hourglass, centripetal) relative to |centripetal load|.
+double out_of_balance_ratio(const LagrangeSolver& solver);
 
 /// Relaxes with zero external load. `on_step(t, step)` is called after each step (progress, history); the solver
 /// ends at rest. Returns false in `ok` if an element failed (the solver's `cur` then holds the last good state).
