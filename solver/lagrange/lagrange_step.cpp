@@ -357,6 +357,17 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
         n.fy[q[j]] -= 0.25 * p_ref * a[1];
         n.fz[q[j]] -= 0.25 * p_ref * a[2];
       }
+      {  // Elements on an open face: the acoustic limit with c + |u·n| (measured: a pressure outlet at M 0.5 was
+         // unstable at CFL 0.9 on len/c, stable at 0.5; with this limit stable at CFL 0.9 up to M 0.9).
+        const Index e = f.element;
+        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        double un = 0.0;
+        for (int j = 0; j < 4; ++j) un += 0.25 * (at.vx[q[j]] * a[0] + at.vy[q[j]] * a[1] + at.vz[q[j]] * a[2]) / area;
+        const double rho = elems_.mass[e] / st.volume[e];
+        const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
+        const double cs = flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
+        if (elems_.dt_limit[e] > 0.0 && cs > 0.0) elems_.dt_limit[e] *= cs / (cs + std::fabs(un));
+      }
       if (impedance) {  // the ρc(u − u_ref)·n part: a damper per node, integrated in advance_velocities
         const Index e = f.element;
         const double rho = elems_.mass[e] / st.volume[e];

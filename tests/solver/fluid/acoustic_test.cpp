@@ -86,16 +86,19 @@ Decay acoustic_decay(int per_cm, double cfl) {
 }
 
 TEST(GasAcoustic, HarmonicDisturbanceAtMach054DecaysLittleOver5cmAtCflAndAt31TimesSmallerStep) {
-  // 4 elements per cm (2.5 mm): 29 elements per acoustic wavelength (c + U)/f = 7.3 cm.
-  const Decay big = acoustic_decay(4, 0.9), small = acoustic_decay(4, 0.9 / 31);
-  std::printf("7200 Hz, M 0.54, 2.5 mm elements: decay over 5 cm %.2f %% (CFL 0.9, %ld steps), %.2f %% (CFL 0.9/31, %ld steps); "
-              "paper 1.7 %%, 2.0 %%\n", 100 * big.decay, big.steps, 100 * small.decay, small.steps);
-  // Regression band around the measured values (README): the decay must stay small and of the paper's size.
-  EXPECT_GT(big.decay, 0.0);
-  EXPECT_LT(big.decay, 0.05);
-  EXPECT_GT(small.decay, 0.0);
-  EXPECT_LT(small.decay, 0.05);
-  EXPECT_LT(std::fabs(small.decay - big.decay), 0.02);
+  // 4 elements per cm (2.5 mm): 29 elements per acoustic wavelength (c + U)/f = 7.3 cm. The CFL step is 0.9 of the
+  // open-boundary limit len/(c + |u|). TAMALE_ACOUSTIC_PER_CM=8 (or 16) runs the finer meshes of the README.
+  const char* env = std::getenv("TAMALE_ACOUSTIC_PER_CM");
+  const int per_cm = env ? std::atoi(env) : 4;
+  const Decay big = acoustic_decay(per_cm, 0.9), small = acoustic_decay(per_cm, 0.9 / 31);
+  std::printf("7200 Hz, M 0.54, %.3f mm elements: decay over 5 cm %.2f %% (CFL 0.9, %ld steps), %.2f %% (CFL 0.9/31, %ld steps); "
+              "paper 1.7 %%, 2.0 %%\n", 10.0 / per_cm, 100 * big.decay, big.steps, 100 * small.decay, small.steps);
+  if (env) return;  // the regression band below is for the default mesh
+  // Measured 1.85 % and 1.43 % (README); a band of about ±0.5 % catches a change of the scheme's dissipation.
+  EXPECT_GT(big.decay, 0.013);
+  EXPECT_LT(big.decay, 0.024);
+  EXPECT_GT(small.decay, 0.009);
+  EXPECT_LT(small.decay, 0.020);
 }
 
 // A plane Gaussian pulse travelling towards one end (simple wave: u' = ±p'/(ρc), ρ' = p'/c²); R = signed extreme of the
@@ -106,12 +109,13 @@ double reflection_coefficient(bool outlet_end, bool reflective, double mach) {
   d.nx = 400;
   d.u = mach * kC;
   d.q_linear = d.q_quadratic = 0.0;  // a linear wave: no shock viscosity
+  d.inflow_reflective = d.outflow_reflective = false;  // the far end passes the pulse's start-up remnants
   (outlet_end ? d.outflow_reflective : d.inflow_reflective) = reflective;
   Duct duct(d);
   LagrangeSolver& s = *duct.solver;
   const Index ne = duct.mesh.num_elements(), nn = duct.mesh.num_nodes();
   const double amp = 100.0, width = 0.03, dir = outlet_end ? 1.0 : -1.0;
-  const double x0 = 0.5, xprobe = outlet_end ? 0.7 : 0.3;
+  const double x0 = 0.5, xprobe = outlet_end ? 0.85 : 0.15;  // close to the end: little travel for the reflection
   auto pulse = [&](double x) { return amp * std::exp(-0.5 * (x - x0) * (x - x0) / (width * width)); };
   std::vector<double> rho(ne), e(ne), vx(nn);
   for (Index k = 0; k < ne; ++k) {
@@ -123,7 +127,7 @@ double reflection_coefficient(bool outlet_end, bool reflective, double mach) {
   s.initialize_gas(rho, e, vx, std::vector<double>(nn, 0.0), std::vector<double>(nn, 0.0));
   const Index probe = static_cast<Index>(xprobe / duct.dx);
   const double speed_out = kC + dir * d.u, speed_back = kC - dir * d.u;
-  const double t_split = (std::fabs(xprobe - x0) + 0.3) / speed_out;  // incident gone, reflection not yet there
+  const double t_split = 0.5 / speed_out;  // the incident peak at the end: gone from the probe, reflection not there yet
   const double dist_end = outlet_end ? 1.0 - xprobe : xprobe;
   const double t_end = (std::fabs(xprobe - x0) + dist_end) / speed_out + dist_end / speed_back + 4 * width / speed_back;
   double inc = 0, back = 0;
@@ -139,16 +143,27 @@ TEST(GasBoundary, PlanePulseReflectionCoefficientsAtOutflowAndInflow) {
   struct Row {
     bool outlet, reflective;
     double mach, r;
-  } rows[] = {{true, true, 0.0, 0}, {true, false, 0.0, 0}, {false, true, 0.0, 0}, {false, false, 0.0, 0}};
+  } rows[] = {{true, true, 0.0, 0}, {true, false, 0.0, 0}, {true, true, 0.5, 0}, {true, false, 0.5, 0},
+              {false, true, 0.0, 0}, {false, false, 0.0, 0}, {false, true, 0.5, 0}, {false, false, 0.5, 0}};
   for (Row& r : rows) {
     r.r = reflection_coefficient(r.outlet, r.reflective, r.mach);
     std::printf("%s reflective=%d M=%.1f: R = %+.4f\n", r.outlet ? "outflow" : "inflow ", r.reflective, r.mach, r.r);
   }
   for (const Row& r : rows) {
-    if (r.reflective)  // pressure held: the pulse comes back inverted; velocity held: it comes back upright
-      EXPECT_NEAR(r.r, r.outlet ? -1.0 : 1.0, 0.1) << (r.outlet ? "outflow" : "inflow") << " M " << r.mach;
-    else
-      EXPECT_LT(std::fabs(r.r), 0.05) << (r.outlet ? "outflow" : "inflow") << " M " << r.mach;
+    const char* end = r.outlet ? "outflow" : "inflow";
+    if (r.reflective && (r.outlet || r.mach == 0.0)) {
+      // Pressure held: the pulse comes back inverted; velocity held (at rest): upright. At M 0.5 the reflected pulse
+      // is three times narrower (c − U over c + U), 4 elements per σ, and loses ~10 % on its way back to the probe.
+      EXPECT_NEAR(r.r, r.outlet ? -1.0 : 1.0, r.mach > 0 ? 0.2 : 0.02) << end << " M " << r.mach;
+    } else if (r.reflective) {
+      // The paper's inflow holds u, ρ and e: over-specified, so the inflowing material also pins the pressure and the
+      // reflection falls between the velocity-held +1 and the pressure-held −1 (measured +0.35): still reflective.
+      EXPECT_GT(r.r, 0.25) << end << " M " << r.mach;
+    } else {
+      // Non-reflecting: < 1 % at rest; at M 0.5 the inflow ghost still brings in the specified ρ and e (only u is
+      // freed), which reflects ~6 % (README); the outflow < 1 %.
+      EXPECT_LT(std::fabs(r.r), r.mach > 0 && !r.outlet ? 0.08 : 0.01) << end << " M " << r.mach;
+    }
   }
 }
 
