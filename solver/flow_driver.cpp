@@ -150,6 +150,10 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
       for (Index n : mesh_.node_set("hub")) bc.slip.add_cylinder(n, f.hub_radius);
     if (f.slip_tip)
       for (Index n : mesh_.node_set("tip")) bc.slip.add_cylinder(n, f.tip_radius);
+    if (f.slip_inflow_plane)
+      for (Index n : mesh_.node_set("inflow")) bc.slip.add_plane(n, 0, 0, 1);
+    if (f.slip_outflow_plane)
+      for (Index n : mesh_.node_set("outflow")) bc.slip.add_plane(n, 0, 0, 1);
   }
   std::vector<PeriodicSpec> specs;
   if (annulus) specs.push_back({"periodic_low", "periodic_high", {sector_pitch(sector), {0, 0, 0}}});

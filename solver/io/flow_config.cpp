@@ -32,6 +32,8 @@ FlowConfig read_flow_config(CaseReader& r) {
     c.axial = static_cast<int>(r.integer("fluid.mesh.axial", 20, 1, 100000, "annulus: elements along the axis"));
     c.slip_hub = r.boolean("boundary.slip.hub", true, "annulus: slip wall on the hub cylinder");
     c.slip_tip = r.boolean("boundary.slip.tip", true, "annulus: slip wall on the tip cylinder");
+    c.slip_inflow_plane = r.boolean("boundary.slip.inflow", false, "annulus: close the z = 0 end with a slip wall");
+    c.slip_outflow_plane = r.boolean("boundary.slip.outflow", false, "annulus: close the z = length end with a slip wall");
   }
   if (c.mesh_kind == "box") {
     c.nx = static_cast<int>(r.integer("fluid.mesh.nx", 100, 1, 100000, "elements along x"));

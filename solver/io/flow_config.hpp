@@ -26,6 +26,7 @@ struct FlowConfig {
   double hub_radius = 0.117, tip_radius = 0.150, axial_length = 0.05;
   int blades = 24, radial = 4, pitchwise = 8, axial = 20;
   bool slip_hub = true, slip_tip = true;
+  bool slip_inflow_plane = false, slip_outflow_plane = false;  ///< annulus: closed (slip) axial ends
   // initial state: uniform, or a Riemann problem split at x = split_x
   std::string initial = "uniform";
   double rho = 1.2, p = 101325, split_x = 0.5, rho_right = 0.125, p_right = 0.1;

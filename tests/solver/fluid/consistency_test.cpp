@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -25,6 +26,46 @@ TEST(FlowConsistency, ExitPressureSettlesOnTheInflowPressureAndIsReported) {
   // Measured 2e-5 after 30 ms (15 time constants); the remaining acoustic ringing of the duct is ~1e-4.
   EXPECT_NEAR(p / spec, 1.0, 1e-3);
   EXPECT_NEAR(c.at("inflow_elements_density_mean").get<double>() / c.at("inflow_density_specified").get<double>(), 1.0, 2e-3);
+  std::system(("rm -rf " + out).c_str());
+}
+
+}  // namespace
+
+namespace {
+
+// Annular passage through-flow (cases/verification/annulus): the history's whole-annulus mass flow and absolute total
+// pressure against the inflow specification, ρ U π(r_t² − r_h²) and p (1 + (γ−1)/2 M²)^{γ/(γ−1)} (no absolute swirl).
+TEST(FlowAnnulus, HistoryCarriesWholeAnnulusMassFlowAndAbsoluteTotalPressure) {
+  const std::string out = "/tmp/tamale_annulus_" + std::to_string(::getpid());
+  const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale run " + TAMALE_SOURCE_DIR +
+                          "/cases/verification/annulus/case.toml -o " + out + " -q --threads 1 > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(out + "/history.csv");
+  std::string line, header, last;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty())
+      header = line;
+    else
+      last = line;
+  }
+  auto column = [&](const std::string& name) {
+    std::size_t idx = 0;
+    for (std::size_t p = 0; p < header.size() && header.compare(p, name.size() + 1, name + ",") != 0; ++p)
+      if (header[p] == ',') ++idx;
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < idx; ++k) start = last.find(',', start) + 1;
+    return std::stod(last.substr(start, last.find(',', start) - start));
+  };
+  const double pi = 3.14159265358979323846, rho = 1.2, u = 150.0, p = 101325.0, g = 1.4;
+  const double mdot = rho * u * pi * (0.150 * 0.150 - 0.117 * 0.117);
+  const double m2 = u * u / (g * p / rho), pt = p * std::pow(1 + 0.5 * (g - 1) * m2, g / (g - 1));
+  std::printf("annulus: mdot_in %.4f, mdot_out %.4f kg/s (rho U A %.4f); pt_in %.1f Pa (isentropic %.1f); p_exit %.1f\n",
+              column("mdot_in"), column("mdot_out"), mdot, column("pt_in"), pt, column("p_exit"));
+  // The faceted annulus (4 × 4 facets per passage) has 0.5 % less area than the circles; steady uniform flow after 10 ms.
+  EXPECT_NEAR(column("mdot_in") / mdot, 1.0, 5e-3);
+  EXPECT_NEAR(column("mdot_out") / mdot, 1.0, 5e-3);
+  EXPECT_NEAR(column("pt_in") / pt, 1.0, 1e-3);
   std::system(("rm -rf " + out).c_str());
 }
 
