@@ -62,7 +62,7 @@ TEST(FlowAnnulus, HistoryCarriesWholeAnnulusMassFlowAndAbsoluteTotalPressure) {
   const double m2 = u * u / (g * p / rho), pt = p * std::pow(1 + 0.5 * (g - 1) * m2, g / (g - 1));
   std::printf("annulus: mdot_in %.4f, mdot_out %.4f kg/s (rho U A %.4f); pt_in %.1f Pa (isentropic %.1f); p_exit %.1f\n",
               column("mdot_in"), column("mdot_out"), mdot, column("pt_in"), pt, column("p_exit"));
-  // The faceted annulus (4 × 4 facets per passage) has 0.5 % less area than the circles; steady uniform flow after 10 ms.
+  // Measured 0.07 % below the circles' ρUA (faceted area, face-averaged velocities); steady uniform flow after 10 ms.
   EXPECT_NEAR(column("mdot_in") / mdot, 1.0, 5e-3);
   EXPECT_NEAR(column("mdot_out") / mdot, 1.0, 5e-3);
   EXPECT_NEAR(column("pt_in") / pt, 1.0, 1e-3);
