@@ -34,3 +34,6 @@ target_link_libraries(tamale PRIVATE tamale::solver_io CLI11::CLI11 tamale::warn
 
 # flow (issue 5): fluid-passage mesh generators
 target_sources(tamale_solver PRIVATE mesh/fluid_generators.cpp)
+
+# passage (issue 6): the blade passage mesh
+target_sources(tamale_solver PRIVATE mesh/passage_generator.cpp)
