@@ -169,8 +169,8 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
           d[1] = 2 * fx[f][1];
           d[2] = 2 * fx[f][2];
           if (fc.ghost == FaceGhost::Inflow) {
-            drho = ghost.density - rho_[e];
-            den = ghost.energy - en_[e];
+            drho = (ghost.density_of ? ghost.density_of[e] : ghost.density) - rho_[e];
+            den = (ghost.energy_of ? ghost.energy_of[e] : ghost.energy) - en_[e];
           }
         }
         rmin = std::min(rmin, rho_[e] + drho);
@@ -260,8 +260,8 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       if (fc.map >= 0) unmap_point(t.maps[fc.map], px, py, pz);
       reconstruct(fc.right, px, py, pz);
     } else if (fc.ghost == FaceGhost::Inflow) {
-      rho_f = ghost.density;
-      e_f = ghost.energy;
+      rho_f = ghost.density_of ? ghost.density_of[fc.left] : ghost.density;
+      e_f = ghost.energy_of ? ghost.energy_of[fc.left] : ghost.energy;
     } else {  // outflow backflow: the element's own state
       reconstruct(fc.left, px, py, pz);
     }

@@ -33,6 +33,9 @@ struct AleOptions {
 struct GhostState {
   double density = 0, energy = 0;
   const double *ux = nullptr, *uy = nullptr, *uz = nullptr;  ///< per node; read on inflow-face nodes only
+  /// Optional, per element (read for elements on inflow faces): the ghost density and energy instead of the scalars
+  /// (a non-reflecting inflow: the specified entropy at the boundary's own pressure).
+  const double *density_of = nullptr, *energy_of = nullptr;
 };
 
 /// Totals of one remap.

@@ -112,6 +112,7 @@ class LagrangeSolver {
   std::unique_ptr<Remapper> remapper_;
   std::vector<double> xref_, yref_, zref_, xr_, yr_, zr_;
   RemapReport remap_report_;
+  std::vector<double> ghost_density_, ghost_energy_;  ///< per element: non-reflecting inflow ghost (allocated once)
   double dt_half_ = 0;
   mutable std::vector<std::array<double, 1>> scalar_scratch_;
 };

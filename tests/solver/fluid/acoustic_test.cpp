@@ -160,9 +160,8 @@ TEST(GasBoundary, PlanePulseReflectionCoefficientsAtOutflowAndInflow) {
       // reflection falls between the velocity-held +1 and the pressure-held −1 (measured +0.35): still reflective.
       EXPECT_GT(r.r, 0.25) << end << " M " << r.mach;
     } else {
-      // Non-reflecting: < 1 % at rest; at M 0.5 the inflow ghost still brings in the specified ρ and e (only u is
-      // freed), which reflects ~6 % (README); the outflow < 1 %.
-      EXPECT_LT(std::fabs(r.r), r.mach > 0 && !r.outlet ? 0.08 : 0.01) << end << " M " << r.mach;
+      // Non-reflecting: measured 3e-4 at rest, 3e-3 (inflow) and 9e-3 (outflow) at M 0.5.
+      EXPECT_LT(std::fabs(r.r), 0.02) << end << " M " << r.mach;
     }
   }
 }
