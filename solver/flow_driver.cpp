@@ -19,6 +19,7 @@
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/fluid_generators.hpp"
 #include "solver/mesh/generators.hpp"
+#include "solver/mesh/passage_generator.hpp"  // passage (issue 6)
 #include "solver/time/time_step.hpp"
 #include "tamale_version.hpp"
 
@@ -114,9 +115,19 @@ void face_set_normals(const HexMesh& m, const std::vector<FaceRef>& faces, std::
 FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenance, bool quiet)
     : study_(std::move(study)), flow_(std::move(flow)), provenance_(std::move(provenance)), quiet_(quiet) {
   const FlowConfig& f = flow_;
-  const bool annulus = f.mesh_kind == "annulus";
+  const bool passage = f.mesh_kind == "passage";  // passage (issue 6): radii and blade count of [blade] and [rotor]
+  if (passage) {
+    flow_.hub_radius = study_.blade.hub_radius;
+    flow_.tip_radius = study_.blade.tip_radius;
+    flow_.blades = study_.rotor.blades;
+  }
+  const bool annulus = f.mesh_kind == "annulus" || passage;
   AnnularSectorSpec sector;
-  if (annulus) {
+  if (passage) {  // passage (issue 6): the air around the rigid blade
+    sector.blades = f.blades;
+    mesh_ = extract_block(build_passage_mesh(study_, flow_), "air");
+    sector_count_ = f.blades;
+  } else if (annulus) {
     sector.hub_radius = f.hub_radius;
     sector.tip_radius = f.tip_radius;
     sector.blades = f.blades;
@@ -154,6 +165,11 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
       for (Index n : mesh_.node_set("inflow")) bc.slip.add_plane(n, 0, 0, 1);
     if (f.slip_outflow_plane)
       for (Index n : mesh_.node_set("outflow")) bc.slip.add_plane(n, 0, 0, 1);
+  }
+  if (passage) {  // passage (issue 6): the rigid blade is a slip wall, one plane per node (normal averaged over its faces)
+    std::vector<double> wx, wy, wz;
+    face_set_normals(mesh_, mesh_.face_sets.at("air_blade"), wx, wy, wz);
+    for (Index n : mesh_.node_set("air_blade")) bc.slip.add_plane(n, wx[n], wy[n], wz[n]);
   }
   std::vector<PeriodicSpec> specs;
   if (annulus) specs.push_back({"periodic_low", "periodic_high", {sector_pitch(sector), {0, 0, 0}}});
@@ -353,6 +369,13 @@ RunSummary FlowStudy::run(const fs::path& out) {
   run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
   write_run_json("ok", "");
   return summary;
+}
+
+// passage (issue 6)
+HexMesh build_passage_mesh(const StudyConfig& study, const FlowConfig& flow) {
+  PassageSpec spec = flow.passage;
+  spec.blades = study.rotor.blades;
+  return generate_passage(study.blade, study.mesh, spec);
 }
 
 }  // namespace tamale

@@ -10,6 +10,10 @@
 
 namespace tamale {
 
+/// passage (issue 6): the blade and air mesh of a fluid.mesh.kind = "passage" case (generate_passage with [blade],
+/// [mesh], [rotor].blades and the fluid.mesh passage keys).
+HexMesh build_passage_mesh(const StudyConfig& study, const FlowConfig& flow);
+
 class FlowStudy {
  public:
   FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenance, bool quiet);

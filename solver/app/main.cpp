@@ -14,6 +14,7 @@
 #include "solver/io/config.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/coloring.hpp"
+#include "solver/mesh/passage_generator.hpp"  // passage (issue 6)
 #include "tamale_version.hpp"
 
 namespace fs = std::filesystem;
@@ -95,13 +96,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     // --- end flow ---
-    HexMesh mesh = build_study_mesh(l.config, fs::path(case_file).parent_path());
+    // passage (issue 6): a flow case on the passage mesh writes the blade and the air together
+    const bool passage = l.flow.enabled && l.flow.mesh_kind == "passage";
+    HexMesh mesh = passage ? build_passage_mesh(l.config, l.flow) : build_study_mesh(l.config, fs::path(case_file).parent_path());
     if (app.got_subcommand("mesh")) {
       const MeshQuality q = compute_quality(mesh);
       const Coloring coloring(mesh, {});
       std::printf("mesh: %d nodes, %d hexahedra, %d colours\n", mesh.num_nodes(), mesh.num_elements(), coloring.num_colors());
       std::printf("quality: volume %.4g .. %.4g m^3, min scaled Jacobian %.4f (element %d), max edge aspect ratio %.2f\n",
                   q.min_volume, q.max_volume, q.min_scaled_jacobian, q.worst_element, q.max_aspect_ratio);
+      if (passage)  // passage (issue 6): per block (generate_passage has already refused an inverted element)
+        for (const BlockQuality& b : block_quality(mesh))
+          std::printf("block %-5s %d hexahedra: min scaled Jacobian %.4f, max edge aspect ratio %.2f, max skew %.3f\n",
+                      b.name.c_str(), b.elements, b.quality.min_scaled_jacobian, b.quality.max_aspect_ratio, b.max_skew);
       for (const auto& [name, ids] : mesh.node_sets) std::printf("node set %-14s %zu nodes\n", name.c_str(), ids.size());
       for (const auto& [name, f] : mesh.face_sets) std::printf("face set %-14s %zu faces\n", name.c_str(), f.size());
       if (fs::path(out).has_parent_path()) fs::create_directories(fs::path(out).parent_path());

@@ -18,9 +18,22 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.q_linear = r.number("fluid.q_linear", 0.1, 0, 10, "", "linear shock-viscosity coefficient");
   c.q_quadratic = r.number("fluid.q_quadratic", 1.0, 0, 10, "", "quadratic shock-viscosity coefficient");
   c.hourglass_q = r.number("fluid.hourglass_q", 0.05, 0, 1, "", "hourglass coefficient Q_hg of eq. (15) for the gas");
-  c.mesh_kind = r.choice("fluid.mesh.kind", "box", {"box", "annulus"},
+  c.mesh_kind = r.choice("fluid.mesh.kind", "box", {"box", "annulus", "passage"},
                          "box: [0,lx]x[0,ly]x[0,lz]; annulus: a sector of one blade passage about +z (hub/tip slip, "
-                         "periodic sides, inflow at z = 0, outflow at z = length)");
+                         "periodic sides, inflow at z = 0, outflow at z = length); passage: the fluid around the rigid "
+                         "[blade] (issue 6)");
+  if (c.mesh_kind == "passage") {  // passage (issue 6): solver/mesh/passage_generator.hpp
+    PassageSpec& ps = c.passage;
+    ps.upstream = r.number("fluid.mesh.upstream", ps.upstream, 1e-6, 10, "m", "passage: inflow plane below the blade's lowest z");
+    ps.downstream = r.number("fluid.mesh.downstream", ps.downstream, 1e-6, 10, "m", "passage: outflow plane above the blade's highest z");
+    ps.upstream_elements = static_cast<int>(r.integer("fluid.mesh.upstream_elements", ps.upstream_elements, 1, 10000, "passage: axial elements upstream"));
+    ps.downstream_elements = static_cast<int>(r.integer("fluid.mesh.downstream_elements", ps.downstream_elements, 1, 10000, "passage: axial elements downstream"));
+    ps.suction_elements = static_cast<int>(r.integer("fluid.mesh.suction_elements", ps.suction_elements, 1, 10000, "passage: pitchwise elements periodic_low to suction side"));
+    ps.pressure_elements = static_cast<int>(r.integer("fluid.mesh.pressure_elements", ps.pressure_elements, 1, 10000, "passage: pitchwise elements pressure side to periodic_high"));
+    ps.refine = static_cast<int>(r.integer("fluid.mesh.refine", 1, 1, 64, "passage: fluid refinement factor (every direction)"));
+    c.slip_hub = r.boolean("boundary.slip.hub", true, "passage: slip wall on the hub cylinder");
+    c.slip_tip = r.boolean("boundary.slip.tip", true, "passage: slip wall on the tip cylinder");
+  }
   if (c.mesh_kind == "annulus") {
     c.hub_radius = r.number("fluid.mesh.hub_radius", 0.117, 1e-6, 1e3, "m", "annulus: hub radius");
     c.tip_radius = r.number("fluid.mesh.tip_radius", 0.150, 1e-6, 1e3, "m", "annulus: tip radius");
@@ -82,7 +95,7 @@ FlowConfig read_flow_config(CaseReader& r) {
                                      "tangential (e_theta, relative frame) velocity at profile_r");
     c.profile_radial = r.numbers("boundary.inflow.profile_radial", std::vector<double>(n, 0.0), n, "m/s",
                                  "radial velocity at profile_r");
-    if (c.mesh_kind != "annulus") r.error("boundary.inflow.profile_r", "a radial profile needs fluid.mesh.kind = \"annulus\"");
+    if (c.mesh_kind == "box") r.error("boundary.inflow.profile_r", "a radial profile needs fluid.mesh.kind = \"annulus\" or \"passage\"");
     for (std::size_t i = 1; i < n; ++i)
       if (!(c.profile_r[i] > c.profile_r[i - 1])) r.error("boundary.inflow.profile_r", "radii must increase strictly");
   }
@@ -101,12 +114,13 @@ FlowConfig read_flow_config(CaseReader& r) {
   if (c.consistency && (c.inflow_faces.empty() || c.outflow_faces.empty()))
     r.error("boundary.outflow.consistency", "needs both boundary.inflow.faces and boundary.outflow.faces");
   const std::vector<std::string> annulus_sets{"inflow", "outflow", "hub", "tip"};
-  const auto& known = c.mesh_kind == "annulus" ? annulus_sets : sides;
-  const std::string listing = c.mesh_kind == "annulus" ? "inflow, outflow, hub, tip" : "xmin, xmax, ymin, ymax, zmin, zmax";
+  const bool sector = c.mesh_kind == "annulus" || c.mesh_kind == "passage";  // passage (issue 6): the annulus's sets
+  const auto& known = sector ? annulus_sets : sides;
+  const std::string listing = sector ? "inflow, outflow, hub, tip" : "xmin, xmax, ymin, ymax, zmin, zmax";
   for (const auto& [key, name] : {std::pair{"boundary.inflow.faces", c.inflow_faces}, std::pair{"boundary.outflow.faces", c.outflow_faces}})
     if (!name.empty() && std::find(known.begin(), known.end(), name) == known.end())
       r.error(key, "the " + c.mesh_kind + " mesh has no face set '" + name + "' (it has " + listing + ")");
-  if (c.mesh_kind == "annulus" && !c.periodic.empty())
+  if (sector && !c.periodic.empty())
     r.error("boundary.periodic", "the annulus pairs its periodic_low/periodic_high sides itself; leave this empty");
   if (!c.inflow_faces.empty() && !(c.inflow_density > 0)) r.error("boundary.inflow.density", "must be positive");
   if (!c.inflow_faces.empty() && !(c.inflow_pressure > 0)) r.error("boundary.inflow.pressure", "must be positive");

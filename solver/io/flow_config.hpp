@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "solver/io/case_file.hpp"
+#include "solver/mesh/passage_generator.hpp"  // passage (issue 6)
 
 namespace tamale {
 
@@ -26,6 +27,9 @@ struct FlowConfig {
   double hub_radius = 0.117, tip_radius = 0.150, axial_length = 0.05;
   int blades = 24, radial = 4, pitchwise = 8, axial = 20;
   bool slip_hub = true, slip_tip = true;
+  /// passage (issue 6): mesh.kind = "passage", the air of generate_passage around the rigid [blade] (a slip wall); the
+  /// radii and the blade count come from [blade] and [rotor].
+  PassageSpec passage;
   bool slip_inflow_plane = false, slip_outflow_plane = false;  ///< annulus: closed (slip) axial ends
   // initial state: uniform, or a Riemann problem split at x = split_x
   std::string initial = "uniform";

@@ -5,8 +5,8 @@
 //      where the fluid meets the blunt edges), pressure side … periodic_high,
 // with the blade's cells left out. Over the blade the pitchwise lines run at constant z from each suction- and
 // pressure-side node to the periodic sides half a pitch either side of the mid-thickness line; upstream and downstream
-// the lines are blended linearly from the edge lines to the inflow/outflow planes, where they are spread evenly over
-// the pitch. The chordwise spacing is the blade's, uniform, so the edges are as coarse as the rest: the paper's Fig. 3
+// the lines are cubic curves from the edge lines, leaving them along the mid-thickness line and meeting the
+// inflow/outflow planes axially, where they are spread evenly over the pitch. The chordwise spacing is the blade's, uniform, so the edges are as coarse as the rest: the paper's Fig. 3
 // ("coarse around the leading and trailing edges so that the solution can be run in reasonable time", p. 6).
 #include "solver/mesh/passage_generator.hpp"
 
@@ -142,7 +142,8 @@ HexMesh generate_passage(const BladeConfig& bc, const MeshConfig& mc, const Pass
       const double slope = (theta_low[edge] - theta_low[inner]) / (z_line[edge] - z_line[inner]);  // dθ/dz
       for (int K = 0; K <= NK; ++K) {
         const SectionPoint& a = at(edge, K);
-        const double th_end = theta_low[edge] + pitch * (static_cast<double>(K) / NK);
+        // The plane's nodes are shifted by half the edge tangent's swing, so θ runs monotonically (T0 = 2 Δθ < 3 Δθ).
+        const double th_end = theta_low[edge] + 0.5 * (z_end - z_line[edge]) * slope + pitch * (static_cast<double>(K) / NK);
         const double len = z_end - a.z;  // tangents per unit parameter: along the edge direction, then axial
         for (int step = 1; step <= n; ++step) {
           const double t = static_cast<double>(step) / n;
