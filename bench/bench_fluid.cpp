@@ -64,13 +64,14 @@ double ns_per_element_step(int threads, int steps, int& elements) {
 int main(int argc, char** argv) {
   CLI::App app{"tamale gas ALE step benchmark"};
   std::string json_path;
-  int steps = 30;
+  int steps = 30, max_threads = 2;
   app.add_option("--json", json_path, "write the results as JSON to this file");
+  app.add_option("--max-threads", max_threads, "measure 1 .. this many threads (default 2)")->check(CLI::Range(1, 2));
   app.add_option("--steps", steps, "timed steps per measurement")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   nlohmann::json out;
   std::printf("| mesh | elements | threads | ns / element / step (Lagrange + relaxation + advection) |\n|---|---|---|---|\n");
-  for (int th = 1; th <= 2; ++th) {
+  for (int th = 1; th <= max_threads; ++th) {
     int elements = 0;
     const double v = ns_per_element_step(th, steps, elements);
     out["fluid"]["elements"] = elements;

@@ -117,7 +117,7 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
     en_[e] = s.energy[e];
     if (second) {
       hex8::Geometry g;
-      hex8::compute_geometry(x, y, z, g);
+      hex8::compute_geometry<false>(x, y, z, g);
       double* l = vgrad_e_.data() + 9 * static_cast<std::size_t>(e);
       for (int j = 0; j < 9; ++j) l[j] = 0.0;
       for (int i = 0; i < 8; ++i) {
@@ -239,7 +239,7 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       sz += zl[n] + zr[n];
     }
     hex8::Geometry g;
-    hex8::compute_geometry(x, y, z, g);
+    hex8::compute_geometry<false>(x, y, z, g);
     const double dv = g.volume;  // > 0: the face moved out of the left element, which gains this volume
     double px = 0.125 * sx, py = 0.125 * sy, pz = 0.125 * sz;
     double rho_f, e_f;
@@ -290,7 +290,7 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       z[i] = zr[nd[i]];
     }
     hex8::Geometry g;
-    hex8::compute_geometry(x, y, z, g);
+    hex8::compute_geometry<false>(x, y, z, g);
     new_mass_[e] = m;
     new_energy_[e] = me / m;
     new_volume_[e] = g.volume;

@@ -54,7 +54,7 @@ inline void gas_lagrange_element(const GasKernelData& d, const GasBlock& b, doub
   const double m = d.mass[e];
   // Work of the level-n forces on ū: pressure part (p + q) Σ B_I(x^n)·ū_I, hourglass part Σ c_ik h̄_ik.
   hex8::Geometry g;
-  hex8::compute_geometry(x, y, z, g);
+  hex8::compute_geometry<false>(x, y, z, g);  // volumes and B only: the face area is for the Δt limit
   const double p_n = -in.sxx[e];
   double dvdt = 0.0;
   for (int i = 0; i < 8; ++i) dvdt += g.bx[i] * ux[i] + g.by[i] * uy[i] + g.bz[i] * uz[i];
@@ -77,7 +77,7 @@ inline void gas_lagrange_element(const GasKernelData& d, const GasBlock& b, doub
     z[i] = d.z1[nd[i]];
   }
   hex8::Geometry g1;
-  hex8::compute_geometry(x, y, z, g1);
+  hex8::compute_geometry<false>(x, y, z, g1);
   const double v0 = g.volume, v1 = g1.volume, vmid = 0.5 * (v0 + v1);
   const double div_u = dt > 0.0 ? (v1 - v0) / (dt * vmid) : 0.0;
   const double rho_mid = m / vmid;
