@@ -58,7 +58,7 @@ TEST(PassageSteady, CoarsePassageSettlesWithMassFlowInEqualOut) {
   std::printf("coarse passage at %.1f ms: mdot in %.4f, out %.4f kg/s; pt in %.0f, out %.0f Pa, ratio %.4f; exit p %.0f Pa\n",
               1e3 * last.at("t"), last.at("mdot_in"), last.at("mdot_out"), last.at("pt_in"), last.at("pt_out"),
               last.at("pt_ratio"), last.at("p_exit"));
-  // Measured (5 ms): in 5.205, out 5.221 kg/s (0.3 %); pt_in 101,434 Pa; ratio 1.209; exit pressure 100.8 kPa.
+  // Measured (5 ms): in 5.2045, out 5.2139 kg/s (0.2 %); pt_in 101,406 Pa; ratio 1.210; exit pressure 100.85 kPa.
   EXPECT_NEAR(last.at("mdot_out") / last.at("mdot_in"), 1.0, 0.01);
   EXPECT_NEAR(last.at("mdot_in"), 5.216, 0.02 * 5.216);
   EXPECT_NEAR(last.at("pt_in") / 101325.0, 1.0, 0.01) << "consistency: the inflow total pressure is the standard one";
