@@ -143,7 +143,11 @@ TEST(PassageMesh, FluidNodesOnTheBladeLieOnItsFaces) {
     for (Index n : air) {
       ASSERT_EQ(m.block[0], 0);
       double best = INFINITY;
-      for (const auto& q : faces) best = std::min(best, distance_to_face({m.x[n], m.y[n], m.z[n]}, q));
+      for (const auto& q : faces) {
+        // Faces whose first corner is farther than 1 cm cannot hold the node (blade faces are a few mm across).
+        if (std::hypot(q[0][0] - m.x[n], q[0][1] - m.y[n], q[0][2] - m.z[n]) > 0.01) continue;
+        best = std::min(best, distance_to_face({m.x[n], m.y[n], m.z[n]}, q));
+      }
       worst = std::max(worst, best);
     }
     EXPECT_LT(worst, 1e-12) << "refine " << refine;
