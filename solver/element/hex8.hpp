@@ -39,35 +39,36 @@ struct Geometry {
 /// has n dS = [a×c + s (a×b) + t (b×c)] ds dt, so node k (at s_k, t_k) receives a×c + (s_k a×b + t_k b×c)/3. On a planar
 /// parallelogram face this is a quarter of the face's area vector: the dual-mesh area ΔS' n' of eq. (11). Because the
 /// isoparametric map reproduces x, Σ_I x_I ⊗ B_I = V·I exactly: linear fields give exact gradients (patch test) and V follows.
-inline void compute_geometry(const Nodal& x, const Nodal& y, const Nodal& z, Geometry& g) noexcept {
-  g.bx.fill(0.0);
-  g.by.fill(0.0);
-  g.bz.fill(0.0);
+/// `WithFaceArea` false skips the largest-face area (only the time-step limit needs it).
+template <bool WithFaceArea = true>
+[[gnu::always_inline]] inline void compute_geometry(const Nodal& x, const Nodal& y, const Nodal& z, Geometry& g) noexcept {
+  double bx[8] = {}, by[8] = {}, bz[8] = {};  // locals: the compiler need not assume they alias the inputs
   double max_area2 = 0.0;
-  constexpr double s_k[4] = {-1, 1, 1, -1};
-  constexpr double t_k[4] = {-1, -1, 1, 1};
   for (const auto& f : kFaces) {
     const int p0 = f[0], p1 = f[1], p2 = f[2], p3 = f[3];
-    const double ax = 0.25 * (-x[p0] + x[p1] + x[p2] - x[p3]);
-    const double ay = 0.25 * (-y[p0] + y[p1] + y[p2] - y[p3]);
-    const double az = 0.25 * (-z[p0] + z[p1] + z[p2] - z[p3]);
-    const double cx = 0.25 * (-x[p0] - x[p1] + x[p2] + x[p3]);
-    const double cy = 0.25 * (-y[p0] - y[p1] + y[p2] + y[p3]);
-    const double cz = 0.25 * (-z[p0] - z[p1] + z[p2] + z[p3]);
-    const double bx = 0.25 * (x[p0] - x[p1] + x[p2] - x[p3]);
-    const double by = 0.25 * (y[p0] - y[p1] + y[p2] - y[p3]);
-    const double bz = 0.25 * (z[p0] - z[p1] + z[p2] - z[p3]);
-    const double acx = ay * cz - az * cy, acy = az * cx - ax * cz, acz = ax * cy - ay * cx;
-    const double abx = ay * bz - az * by, aby = az * bx - ax * bz, abz = ax * by - ay * bx;
-    const double bcx = by * cz - bz * cy, bcy = bz * cx - bx * cz, bcz = bx * cy - by * cx;
-    const double area2 = 16.0 * (acx * acx + acy * acy + acz * acz);
-    max_area2 = area2 > max_area2 ? area2 : max_area2;
-    for (int k = 0; k < 4; ++k) {
-      const int node = f[k];
-      const double s3 = s_k[k] / 3.0, t3 = t_k[k] / 3.0;
-      g.bx[node] += acx + s3 * abx + t3 * bcx;
-      g.by[node] += acy + s3 * aby + t3 * bcy;
-      g.bz[node] += acz + s3 * abz + t3 * bcz;
+    const double dx02 = x[p2] - x[p0], dx13 = x[p3] - x[p1];  // diagonals
+    const double dy02 = y[p2] - y[p0], dy13 = y[p3] - y[p1];
+    const double dz02 = z[p2] - z[p0], dz13 = z[p3] - z[p1];
+    // a = ¼(d02 − d13), c = ¼(d02 + d13), b = ¼(x0 − x1 + x2 − x3)
+    const double ax = 0.25 * (dx02 - dx13), ay = 0.25 * (dy02 - dy13), az = 0.25 * (dz02 - dz13);
+    const double cx = 0.25 * (dx02 + dx13), cy = 0.25 * (dy02 + dy13), cz = 0.25 * (dz02 + dz13);
+    const double qx = 0.25 * (x[p0] - x[p1] + x[p2] - x[p3]);
+    const double qy = 0.25 * (y[p0] - y[p1] + y[p2] - y[p3]);
+    const double qz = 0.25 * (z[p0] - z[p1] + z[p2] - z[p3]);
+    const double Ax = ay * cz - az * cy, Ay = az * cx - ax * cz, Az = ax * cy - ay * cx;  // a×c
+    const double abx = ay * qz - az * qy, aby = az * qx - ax * qz, abz = ax * qy - ay * qx;  // a×b
+    const double bcx = qy * cz - qz * cy, bcy = qz * cx - qx * cz, bcz = qx * cy - qy * cx;  // b×c
+    constexpr double third = 1.0 / 3.0;
+    const double Px = third * (abx + bcx), Py = third * (aby + bcy), Pz = third * (abz + bcz);
+    const double Mx = third * (abx - bcx), My = third * (aby - bcy), Mz = third * (abz - bcz);
+    // (s, t) = (−,−), (+,−), (+,+), (−,+) for p0..p3.
+    bx[p0] += Ax - Px; by[p0] += Ay - Py; bz[p0] += Az - Pz;
+    bx[p1] += Ax + Mx; by[p1] += Ay + My; bz[p1] += Az + Mz;
+    bx[p2] += Ax + Px; by[p2] += Ay + Py; bz[p2] += Az + Pz;
+    bx[p3] += Ax - Mx; by[p3] += Ay - My; bz[p3] += Az - Mz;
+    if constexpr (WithFaceArea) {
+      const double area2 = 16.0 * (Ax * Ax + Ay * Ay + Az * Az);
+      max_area2 = area2 > max_area2 ? area2 : max_area2;
     }
   }
   // V = (1/3) Σ_I (x_I − x̄)·B_I; taking the centroid out (Σ_I B_I = 0) keeps round-off small.
@@ -81,9 +82,14 @@ inline void compute_geometry(const Nodal& x, const Nodal& y, const Nodal& z, Geo
   ym *= 0.125;
   zm *= 0.125;
   double v = 0.0;
-  for (int i = 0; i < 8; ++i) v += (x[i] - xm) * g.bx[i] + (y[i] - ym) * g.by[i] + (z[i] - zm) * g.bz[i];
+  for (int i = 0; i < 8; ++i) {
+    v += (x[i] - xm) * bx[i] + (y[i] - ym) * by[i] + (z[i] - zm) * bz[i];
+    g.bx[i] = bx[i];
+    g.by[i] = by[i];
+    g.bz[i] = bz[i];
+  }
   g.volume = v / 3.0;
-  g.max_face_area = std::sqrt(max_area2);
+  g.max_face_area = WithFaceArea ? std::sqrt(max_area2) : 0.0;
 }
 
 /// Characteristic length of the Lagrangian time-step limit (paper p. 5): volume over the largest face area.

@@ -24,10 +24,11 @@ inline void compute_hourglass_rates(const double (&gamma)[4][8], const hex8::Nod
 }
 
 /// Eq. (15): F_iI = −ρ V^{2/3} [0.25 Q_hg A + 25 Q_hg² |h_ik|] h_ik Γ_Ik (no sum over i), A the sound speed.
+/// The caller passes V^{2/3} (it already has V^{1/3} for the shock viscosity: one cube root per element).
 inline void compute_hourglass_viscous_force(const double (&gamma)[4][8], const double (&h)[3][4], double density,
-                                            double volume, double sound_speed, double q_hg, hex8::Nodal& fx,
-                                            hex8::Nodal& fy, hex8::Nodal& fz) noexcept {
-  const double scale = density * std::cbrt(volume * volume);
+                                            double volume_two_thirds, double sound_speed, double q_hg,
+                                            hex8::Nodal& fx, hex8::Nodal& fy, hex8::Nodal& fz) noexcept {
+  const double scale = density * volume_two_thirds;
   double c[3][4];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 4; ++k)

@@ -53,7 +53,7 @@ void solid_element(const SolidKernelData& d, const SolidBlock& b, double dt, Ind
       zh[i] = 0.5 * (z[i] + d.zo[nd[i]]);
     }
     hex8::Geometry gh;
-    hex8::compute_geometry(xh, yh, zh, gh);
+    hex8::compute_geometry<false>(xh, yh, zh, gh);
     double l[3][3];
     compute_velocity_gradient(gh, vx, vy, vz, l);
     div_u = l[0][0] + l[1][1] + l[2][2];
@@ -91,7 +91,7 @@ void solid_element(const SolidKernelData& d, const SolidBlock& b, double dt, Ind
     double h[3][4];
     compute_hourglass_rates(gamma, vx, vy, vz, h);  // eq. (14)
     if constexpr (H == HourglassKind::Viscous) {
-      compute_hourglass_viscous_force(gamma, h, density, volume, c, b.hourglass_q, f0, f1, f2);  // eq. (15)
+      compute_hourglass_viscous_force(gamma, h, density, ell * ell, c, b.hourglass_q, f0, f1, f2);  // eq. (15)
     } else {
       const double* g_in = in.hourglass.data() + 12 * static_cast<std::size_t>(e);
       double* g_out = out.hourglass.data() + 12 * static_cast<std::size_t>(e);

@@ -78,6 +78,7 @@ TEST(Cli, RunDirectoryIsCompleteAndBitIdenticalForOneAndTwoThreads) {
   // Rotating, so the centripetal and Coriolis terms and the dynamic relaxation are in the comparison too.
   const std::string sets =
       " -q --set rotor.rpm=20000 --set time.end_s=2e-4 --set relax.tolerance=1e-2 --set relax.min_stops=2"
+      " --set relax.residual_tolerance=0.5"
       " --set impulse.mode=both --set output.history_interval_s=1e-6";
   const fs::path a = scratch("t1"), b = scratch("t2");
   ASSERT_EQ(run("run " + kCase + " -o " + a.string() + " --threads 1" + sets), 0);
