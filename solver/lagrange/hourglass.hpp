@@ -41,13 +41,15 @@ inline void compute_hourglass_viscous_force(const double (&gamma)[4][8], const d
 }
 
 /// Stiffness form: F_iI = −k g_ik γ_Ik with g_ik the accumulated hourglass displacement (∫ h_ik dt) and
-/// k = Q (λ+2μ) Σ_Ij B_Ij² / (8V). For a cube of side L in pure bending (an hourglass mode of a one-point element)
-/// the exact bending energy gives k = E L / 48 ≈ 0.021 E L; Q = 0.1 gives 0.019 (λ+2μ) L: the form restores about the
-/// bending stiffness that single-point integration misses, rather than an arbitrary penalty.
+/// k = (3/16) Q (λ+2μ) V / A_max. Why this scale: the hourglass modes of a one-point hexahedron include its bending
+/// modes, and the exact bending energy of a block with smallest dimension t gives k = E t / 48 (a cube of side a:
+/// E a / 48; a thin element t ≪ a: E t / 48 for both the in-plane and the through-thickness bending modes). V/A_max is
+/// that smallest dimension, so with Q = 0.1 the form restores about the bending stiffness single-point integration
+/// misses (0.025 E t) on cubes and thin elements alike. (Flanagan–Belytschko's Σ B²/V scale equals this on a cube but
+/// grows as a²/t on thin elements: 40× too stiff at a/t = 10, measured as torsion 5849 Hz instead of ≈ 2680 Hz on the
+/// reference blade.)
 inline double hourglass_stiffness(const hex8::Geometry& g, double p_wave_modulus, double q_hg) noexcept {
-  double b2 = 0;
-  for (int i = 0; i < 8; ++i) b2 += g.bx[i] * g.bx[i] + g.by[i] * g.by[i] + g.bz[i] * g.bz[i];
-  return q_hg * p_wave_modulus * b2 / (8.0 * g.volume);
+  return 0.1875 * q_hg * p_wave_modulus * g.volume / g.max_face_area;
 }
 
 inline void compute_hourglass_stiffness_force(const double (&gamma)[4][8], const double* g_ik, double k,
