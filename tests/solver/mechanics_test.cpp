@@ -175,11 +175,13 @@ namespace {
 // hourglass deformation under a sustained (centrifugal) load, and a beam rooted on the axis then creeps in-plane
 // through zero-energy modes during the relaxation (measured: 9 cm of tip drift); with the stiffness form the relaxed
 // axial stress matches ρΩ²(L² − x²)/2 to 0.3 %.
-double cantilever_bending_hz(int nx, int nz, double omega, double* f_expected = nullptr) {
+double cantilever_bending_hz(int nx, int nz, double omega, double* f_expected = nullptr, double stiffness_q = -1) {
   const double L = 0.1, b = 0.01, h = 0.005;
   const HexMesh mesh = generate_box(nx, 1, nz, L, b, h);
-  const HourglassKind hg = omega > 0 ? HourglassKind::Stiffness : HourglassKind::Viscous;
-  LagrangeSolver s(mesh, {solid_block(mesh, kE, 0.0, kRho, hg, omega > 0 ? 0.05 : 0.1)}, omega);
+  const bool stiffness = omega > 0 || stiffness_q >= 0;
+  const HourglassKind hg = stiffness ? HourglassKind::Stiffness : HourglassKind::Viscous;
+  LagrangeSolver s(mesh, {solid_block(mesh, kE, 0.0, kRho, hg, stiffness_q >= 0 ? stiffness_q : omega > 0 ? 0.05 : 0.1)},
+                   omega);
   for (Index i : mesh.node_set("xmin")) s.nodes().fixed[i] = 7;
   if (omega > 0) {
     bool ok = true;
@@ -221,6 +223,19 @@ TEST(Beam, CantileverBendingConvergesToEulerBernoulli) {
   EXPECT_GT(e1, e2);
   EXPECT_GT(e2, e3);
   EXPECT_LT(e3, 0.02);
+}
+
+TEST(Beam, StiffnessHourglassRestoresTheBendingStiffnessOfCoarseLayers) {
+  // Two single-point layers carry 3/4 of the bending stiffness (viscous control: −13.8 %). The stiffness form's scale
+  // (hourglass.hpp: k = (3/16) Q (λ+2μ) V/A_max ≈ E t/48 at Q = 0.1) is derived from exact bending energy, so the same
+  // coarse beam must land near Euler–Bernoulli, and Q = 0 must reproduce the layered deficit.
+  double f_eb = 0;
+  const double with_q = cantilever_bending_hz(10, 2, 0.0, &f_eb, 0.1);
+  const double without = cantilever_bending_hz(10, 2, 0.0, nullptr, 0.0);
+  std::printf("2-layer cantilever, stiffness hourglass: Q 0.1 -> %.1f Hz, Q 0 -> %.1f Hz, Euler-Bernoulli %.1f Hz\n",
+              with_q, without, f_eb);
+  EXPECT_NEAR(without / f_eb, std::sqrt(0.75), 0.02);
+  EXPECT_NEAR(with_q / f_eb, 1.0, 0.05);
 }
 
 TEST(Beam, RotatingCantileverFollowsSouthwell) {
