@@ -50,7 +50,7 @@ lines += ["", f"Dynamic relaxation: {'converged' if rx['converged'] else 'NOT co
 lines += ["## In-vacuum damping ζ_v at 20,000 rpm (combined impulse) for both hourglass forms", "",
           "| hourglass | mode | frequency [Hz] | ζ_v (envelope, paper's method) | ± | ζ_v (matrix pencil) | ± | paper ζ_v |",
           "|---|---|---|---|---|---|---|---|"]
-for i, label in enumerate(("viscous, eq. (15), Q_hg = 0.10", "stiffness (Flanagan–Belytschko), Q = 0.10")):
+for i, label in enumerate(("viscous, eq. (15), Q_hg = 0.10", "stiffness (bending-calibrated), Q = 0.10")):
     for name, paper in (("bending", 0.00207), ("torsion", 0.0210)):
         m = mode(hg, i, name)
         if m:
