@@ -7,6 +7,7 @@ add_library(tamale_solver
   io/case_file.cpp
   io/config.cpp
   io/atomic_file.cpp
+  io/run_record.cpp
   boundary/periodic.cpp
   ale/topology.cpp
   ale/advect.cpp

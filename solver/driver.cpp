@@ -193,28 +193,12 @@ RunSummary BladeStudy::run(const fs::path& out) {
     write_vtu(out / "mesh.vtu", mesh_, s.nodes().x0, s.nodes().y0, s.nodes().z0, {}, color);
   }
   nlohmann::json relax_json = nlohmann::json::object();
-  nlohmann::json run_json = {{"version", kVersion},
-                             {"status", "running"},
-                             {"case_file", provenance_.case_file},
-                             {"case_sha256", provenance_.case_sha256},
-                             {"overrides", provenance_.overrides},
-                             {"parameters", provenance_.parameters},
-                             {"threads", omp_get_max_threads()},
-                             {"mesh",
-                              {{"nodes", mesh_.num_nodes()},
-                               {"elements", mesh_.num_elements()},
-                               {"blocks", mesh_.block_names},
-                               {"colors", s.blocks().empty() ? 0 : s.blocks().front().coloring.num_colors()}}},
-                             {"tip_normal", probes_.normal}};
+  nlohmann::json run_json = run_record_header(provenance_, mesh_);
+  run_json["mesh"]["colors"] = s.blocks().empty() ? 0 : s.blocks().front().coloring.num_colors();
+  run_json["tip_normal"] = probes_.normal;
   auto write_run_json = [&](const std::string& status, const std::string& error) {
-    run_json["status"] = status;
-    if (!error.empty()) run_json["error"] = error;
-    run_json["wall_time_s"] = progress.elapsed();
-    run_json["steps"] = summary.steps;
-    run_json["dt_min_s"] = std::isfinite(summary.dt_min) ? summary.dt_min : 0.0;
-    run_json["dt_max_s"] = summary.dt_max;
     run_json["relax"] = relax_json;
-    write_text_file(out / "run.json", run_json.dump(2) + "\n");
+    write_run_record(out, run_json, {status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps});
   };
   auto fail = [&](const std::string& phase, long step, double t, const std::string& history_tmp) {
     fields.write("last_good", t, false);

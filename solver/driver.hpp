@@ -8,17 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "solver/io/config.hpp"
+#include "solver/io/run_record.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
 #include "solver/mesh/hex_mesh.hpp"
 
 namespace tamale {
-
-/// Where a run came from, for run.json.
-struct RunProvenance {
-  std::string case_file, case_sha256;
-  std::vector<std::string> overrides;
-  nlohmann::json parameters;  ///< every resolved key
-};
 
 /// The mesh of a study: generated from [blade]/[mesh], or read from mesh.file.
 HexMesh build_study_mesh(const StudyConfig& config, const std::filesystem::path& case_dir);

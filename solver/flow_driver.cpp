@@ -243,11 +243,8 @@ RunSummary FlowStudy::run(const fs::path& out) {
   const double omega = study_.rotor.omega();
   const FlowBoundaries& bc = s.boundaries();
   const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
-  nlohmann::json run_json = {{"version", kVersion},          {"status", "running"},
-                             {"kind", "flow"},               {"case_file", provenance_.case_file},
-                             {"case_sha256", provenance_.case_sha256}, {"overrides", provenance_.overrides},
-                             {"parameters", provenance_.parameters},   {"threads", omp_get_max_threads()},
-                             {"mesh", {{"nodes", mesh_.num_nodes()}, {"elements", mesh_.num_elements()}, {"blocks", mesh_.block_names}}}};
+  nlohmann::json run_json = run_record_header(provenance_, mesh_);
+  run_json["kind"] = "flow";
   auto write_fields = [&](const std::string& name) {
     const auto& c = s.nodes().cur;
     std::vector<double> vel(3 * mesh_.num_nodes()), rho(mesh_.num_elements()), p(mesh_.num_elements());
@@ -264,13 +261,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
               {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false}});
   };
   auto write_run_json = [&](const std::string& status, const std::string& error) {
-    run_json["status"] = status;
-    if (!error.empty()) run_json["error"] = error;
-    run_json["wall_time_s"] = progress.elapsed();
-    run_json["steps"] = summary.steps;
-    run_json["dt_min_s"] = std::isfinite(summary.dt_min) ? summary.dt_min : 0.0;
-    run_json["dt_max_s"] = summary.dt_max;
-    write_text_file(out / "run.json", run_json.dump(2) + "\n");
+    write_run_record(out, run_json, {status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps});
   };
   write_vtu(out / "mesh.vtu", mesh_, mesh_.x, mesh_.y, mesh_.z, {});
   const fs::path history_path = out / "history.csv";
