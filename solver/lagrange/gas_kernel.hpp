@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 
+#include "solver/lagrange/gather.hpp"
 #include "solver/element/hex8.hpp"
 #include "solver/lagrange/fields.hpp"
 #include "solver/lagrange/gas_block.hpp"
@@ -96,14 +97,8 @@ inline void gas_lagrange_element(const GasKernelData& d, const GasBlock& b, doub
 inline void gas_force_element(const GasKernelData& d, const GasBlock& b, Index e) noexcept {
   const Index* nd = d.conn + 8 * static_cast<std::size_t>(e);
   hex8::Nodal x, y, z, vx, vy, vz;
-  for (int i = 0; i < 8; ++i) {
-    x[i] = d.x1[nd[i]];
-    y[i] = d.y1[nd[i]];
-    z[i] = d.z1[nd[i]];
-    vx[i] = d.v1x[nd[i]];
-    vy[i] = d.v1y[nd[i]];
-    vz[i] = d.v1z[nd[i]];
-  }
+  gather_nodal(nd, d.x1, d.y1, d.z1, x, y, z);
+  gather_nodal(nd, d.v1x, d.v1y, d.v1z, vx, vy, vz);
   ElementState& s = *d.out;
   hex8::Geometry g;
   hex8::compute_geometry(x, y, z, g);

@@ -7,6 +7,7 @@
 #include "solver/core/parallel.hpp"
 #include "solver/element/hex8.hpp"
 #include "solver/lagrange/fields.hpp"
+#include "solver/lagrange/gather.hpp"
 #include "solver/lagrange/hourglass.hpp"
 #include "solver/lagrange/internal_force.hpp"
 #include "solver/lagrange/shock_viscosity.hpp"
@@ -32,14 +33,8 @@ template <HourglassKind H, bool Orthogonal, bool UpdateState>
 void solid_element(const SolidKernelData& d, const SolidBlock& b, double dt, Index e) noexcept {
   const Index* nd = d.conn + 8 * static_cast<std::size_t>(e);
   hex8::Nodal x, y, z, vx, vy, vz;
-  for (int i = 0; i < 8; ++i) {
-    x[i] = d.x1[nd[i]];
-    y[i] = d.y1[nd[i]];
-    z[i] = d.z1[nd[i]];
-    vx[i] = d.vx[nd[i]];
-    vy[i] = d.vy[nd[i]];
-    vz[i] = d.vz[nd[i]];
-  }
+  gather_nodal(nd, d.x1, d.y1, d.z1, x, y, z);
+  gather_nodal(nd, d.vx, d.vy, d.vz, vx, vy, vz);
   const ElementState& in = *d.in;
   ElementState& out = *d.out;
   Stress s{in.sxx[e], in.syy[e], in.szz[e], in.sxy[e], in.syz[e], in.szx[e]};

@@ -2,6 +2,7 @@
 // failed run that keeps its last good state.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,7 +18,10 @@ const std::string kBin = std::string(TAMALE_BIN_DIR) + "/tamale";
 const std::string kCase = std::string(TAMALE_SOURCE_DIR) + "/cases/transonic-rotor/vacuum.toml";
 
 int run(const std::string& args, std::string* output = nullptr) {
-  const fs::path log = fs::temp_directory_path() / ("tamale_cli_" + std::to_string(std::rand()) + ".log");
+  // ctest runs each test in its own process, side by side: the log name must be unique per process and call.
+  static int calls = 0;
+  const fs::path log = fs::temp_directory_path() /
+                       ("tamale_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
   const int status = std::system((kBin + " " + args + " > " + log.string() + " 2>&1").c_str());
   if (output) {
     std::ifstream in(log);
