@@ -53,15 +53,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const HexMesh box = generate_box(40, 30, 25, 0.04, 0.03, 0.025);
-  BladeConfig blade;
-  blade.hub_radius = 0.117;
-  blade.tip_radius = 0.150;
-  blade.chord_hub = blade.chord_tip = 0.03;
-  blade.stagger_hub_deg = 35;
-  blade.stagger_tip_deg = 58;
-  blade.thickness_hub = 0.0025;
-  blade.thickness_tip = 0.0012;
-  blade.edge_thickness_ratio = 0.3;
+  const BladeConfig blade;  // the reference blade
   const HexMesh bl = generate_blade(blade, MeshConfig{});
   nlohmann::json out;
   const int max_threads = omp_get_num_procs();

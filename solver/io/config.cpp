@@ -37,19 +37,20 @@ StudyConfig read_config(CaseReader& r) {
   c.rotor.rpm = r.number("rotor.rpm", std::nullopt, 0.0, 2e5, "rev/min", "rotation speed about the +z (machine) axis");
 
   BladeConfig& b = c.blade;
-  b.hub_radius = r.number("blade.hub_radius", 0.112, 1e-4, 100, "m", "hub radius (clamped blade root)");
-  b.tip_radius = r.number("blade.tip_radius", 0.150, 1e-4, 100, "m", "tip radius");
-  b.chord_hub = r.number("blade.chord_hub", 0.024, 1e-5, 100, "m", "true chord at the hub");
-  b.chord_tip = r.number("blade.chord_tip", 0.044, 1e-5, 100, "m", "true chord at the tip");
-  b.stagger_hub_deg = r.number("blade.stagger_hub_deg", 39, -89, 89, "deg", "chord angle from axial at the hub");
-  b.stagger_tip_deg = r.number("blade.stagger_tip_deg", 60, -89, 89, "deg", "chord angle from axial at the tip");
-  b.camber_hub_deg = r.number("blade.camber_hub_deg", 28, -90, 90, "deg", "circular-arc camber angle at the hub");
-  b.camber_tip_deg = r.number("blade.camber_tip_deg", 8, -90, 90, "deg", "circular-arc camber angle at the tip");
-  b.thickness_hub = r.number("blade.thickness_hub", 0.0021, 1e-6, 10, "m", "maximum thickness at the hub");
-  b.thickness_tip = r.number("blade.thickness_tip", 0.00067, 1e-6, 10, "m", "maximum thickness at the tip");
-  b.edge_thickness_ratio = r.number("blade.edge_thickness_ratio", 0.7, 0.01, 1, "",
+  const BladeConfig ref;  // the reference blade's values are the defaults
+  b.hub_radius = r.number("blade.hub_radius", ref.hub_radius, 1e-4, 100, "m", "hub radius (clamped blade root)");
+  b.tip_radius = r.number("blade.tip_radius", ref.tip_radius, 1e-4, 100, "m", "tip radius");
+  b.chord_hub = r.number("blade.chord_hub", ref.chord_hub, 1e-5, 100, "m", "true chord at the hub");
+  b.chord_tip = r.number("blade.chord_tip", ref.chord_tip, 1e-5, 100, "m", "true chord at the tip");
+  b.stagger_hub_deg = r.number("blade.stagger_hub_deg", ref.stagger_hub_deg, -89, 89, "deg", "chord angle from axial at the hub");
+  b.stagger_tip_deg = r.number("blade.stagger_tip_deg", ref.stagger_tip_deg, -89, 89, "deg", "chord angle from axial at the tip");
+  b.camber_hub_deg = r.number("blade.camber_hub_deg", ref.camber_hub_deg, -90, 90, "deg", "circular-arc camber angle at the hub");
+  b.camber_tip_deg = r.number("blade.camber_tip_deg", ref.camber_tip_deg, -90, 90, "deg", "circular-arc camber angle at the tip");
+  b.thickness_hub = r.number("blade.thickness_hub", ref.thickness_hub, 1e-6, 10, "m", "maximum thickness at the hub");
+  b.thickness_tip = r.number("blade.thickness_tip", ref.thickness_tip, 1e-6, 10, "m", "maximum thickness at the tip");
+  b.edge_thickness_ratio = r.number("blade.edge_thickness_ratio", ref.edge_thickness_ratio, 0.01, 1, "",
                                     "leading/trailing-edge thickness over the maximum thickness");
-  b.axial_position = r.number("blade.axial_position", 0.0, -100, 100, "m", "z of the mid-chord stacking line");
+  b.axial_position = r.number("blade.axial_position", ref.axial_position, -100, 100, "m", "z of the mid-chord stacking line");
   if (b.tip_radius <= b.hub_radius) r.error("blade.tip_radius", "must exceed blade.hub_radius");
 
   MeshConfig& m = c.mesh;

@@ -16,13 +16,14 @@ struct RotorConfig {
 /// Parametric blade of the reference rotor (solver/mesh/blade_generator.hpp): radially stacked circular-arc
 /// sections with linear chord, stagger, camber and thickness variation from hub to tip.
 struct BladeConfig {
-  double hub_radius = 0, tip_radius = 0;            ///< [m]
-  double chord_hub = 0, chord_tip = 0;              ///< true chord [m]
-  double stagger_hub_deg = 0, stagger_tip_deg = 0;  ///< chord angle from the axial direction [deg]
-  double camber_hub_deg = 0, camber_tip_deg = 0;    ///< circular-arc camber (turning) angle [deg]
-  double thickness_hub = 0, thickness_tip = 0;      ///< maximum thickness [m]
-  double edge_thickness_ratio = 0;                  ///< leading/trailing-edge thickness over maximum thickness
-  double axial_position = 0;                        ///< z of the mid-chord stacking line [m]
+  // Defaults: the reference blade (cases/transonic-rotor/README.md); read_config takes its defaults from here.
+  double hub_radius = 0.112, tip_radius = 0.150;          ///< [m]
+  double chord_hub = 0.024, chord_tip = 0.044;            ///< true chord [m]
+  double stagger_hub_deg = 39, stagger_tip_deg = 60;      ///< chord angle from the axial direction [deg]
+  double camber_hub_deg = 28, camber_tip_deg = 8;         ///< circular-arc camber (turning) angle [deg]
+  double thickness_hub = 0.0021, thickness_tip = 0.00067; ///< maximum thickness [m]
+  double edge_thickness_ratio = 0.7;                      ///< leading/trailing-edge thickness over maximum thickness
+  double axial_position = 0;                              ///< z of the mid-chord stacking line [m]
 };
 
 struct MeshConfig {

@@ -15,13 +15,7 @@ TEST(Coloring, NoTwoElementsOfOneColourShareANode) {
   Index total = 0;
   for (int k = 0; k < c.num_colors(); ++k) total += c.size(k);
   EXPECT_EQ(total, box.num_elements());
-  BladeConfig b;
-  b.hub_radius = 0.1;
-  b.tip_radius = 0.14;
-  b.chord_hub = b.chord_tip = 0.03;
-  b.thickness_hub = 0.002;
-  b.thickness_tip = 0.001;
-  b.edge_thickness_ratio = 0.5;
+  const BladeConfig b;  // the reference blade
   const HexMesh blade = generate_blade(b, MeshConfig{});
   EXPECT_TRUE(Coloring(blade, {}).is_valid(blade));
 }

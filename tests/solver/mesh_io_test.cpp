@@ -12,21 +12,7 @@
 using namespace tamale;
 
 namespace {
-BladeConfig test_blade() {
-  BladeConfig b;
-  b.hub_radius = 0.112;
-  b.tip_radius = 0.150;
-  b.chord_hub = 0.024;
-  b.chord_tip = 0.044;
-  b.stagger_hub_deg = 35;
-  b.stagger_tip_deg = 58;
-  b.camber_hub_deg = 25;
-  b.camber_tip_deg = 5;
-  b.thickness_hub = 0.0024;
-  b.thickness_tip = 0.0011;
-  b.edge_thickness_ratio = 0.7;
-  return b;
-}
+BladeConfig test_blade() { return BladeConfig{}; }  // the reference blade
 }  // namespace
 
 TEST(MeshIO, BladeRoundTripsThroughVtu) {

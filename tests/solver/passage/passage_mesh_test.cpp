@@ -17,21 +17,7 @@ namespace tamale::test {
 namespace {
 
 // The reference blade: the defaults of read_config, which are cases/transonic-rotor/vacuum.toml's values.
-BladeConfig reference_blade() {
-  BladeConfig b;
-  b.hub_radius = 0.112;
-  b.tip_radius = 0.150;
-  b.chord_hub = 0.024;
-  b.chord_tip = 0.044;
-  b.stagger_hub_deg = 39;
-  b.stagger_tip_deg = 60;
-  b.camber_hub_deg = 28;
-  b.camber_tip_deg = 8;
-  b.thickness_hub = 0.0021;
-  b.thickness_tip = 0.00067;
-  b.edge_thickness_ratio = 0.7;
-  return b;
-}
+BladeConfig reference_blade() { return BladeConfig{}; }  // the struct defaults are the reference blade
 
 Index count_block(const HexMesh& m, int b) { return static_cast<Index>(std::count(m.block.begin(), m.block.end(), b)); }
 
