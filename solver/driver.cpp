@@ -219,37 +219,32 @@ RunSummary BladeStudy::run(const fs::path& out) {
     rcsv << "t,step,energy_kinetic,tip_le_normal\n";
     progress.start_phase(0.0);
     bool ok = true;
-    const RelaxationResult res = relax_dynamically(s, tc, config_.relax, ok, [&](double t, long step) {
+    rr.result = relax_dynamically(s, tc, config_.relax, ok, [&](double t, long step) {
       if (step % 20 == 0)
         rcsv << csv_number(t) << ',' << step << ',' << csv_number(s.last_work().kinetic) << ','
              << csv_number(probes_.normal_displacement(s.nodes(), probes_.le)) << '\n';
       progress.report("relax", t, config_.relax.max_time_s, step, s.stable_dt());
     });
+    const RelaxationResult& res = rr.result;
     if (!ok) fail("relaxation", res.steps, res.time_s, "");
     rcsv.close();
     commit_file(out / "relax.csv");
-    rr.converged = res.converged;
-    rr.stops = res.stops;
-    rr.steps = res.steps;
-    rr.time_s = res.time_s;
-    rr.final_peak_ratio = res.final_peak_ratio;
-    rr.residual = res.residual;
     rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
     rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
     rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
-    relax_json = {{"converged", rr.converged},     {"stops", rr.stops},
-                  {"steps", rr.steps},             {"time_s", rr.time_s},
-                  {"final_peak_ratio", rr.final_peak_ratio}, {"tolerance", config_.relax.tolerance},
-                  {"residual", rr.residual},     {"residual_tolerance", config_.relax.residual_tolerance}};
+    relax_json = {{"converged", res.converged},     {"stops", res.stops},
+                  {"steps", res.steps},             {"time_s", res.time_s},
+                  {"final_peak_ratio", res.final_peak_ratio}, {"tolerance", config_.relax.tolerance},
+                  {"residual", res.residual},     {"residual_tolerance", config_.relax.residual_tolerance}};
     run_json["steady_tip_normal_displacement_m"] = {
         {"leading_edge", rr.tip_normal_m[0]}, {"midchord", rr.tip_normal_m[1]}, {"trailing_edge", rr.tip_normal_m[2]}};
     std::ostringstream m;
-    m << "relaxation: " << (rr.converged ? "converged" : "NOT converged") << " after " << rr.stops << " stops, "
-      << rr.steps << " steps, " << rr.time_s * 1e3 << " ms; peak ratio " << rr.final_peak_ratio << ", residual "
-      << rr.residual << "; tip LE normal "
+    m << "relaxation: " << (res.converged ? "converged" : "NOT converged") << " after " << res.stops << " stops, "
+      << res.steps << " steps, " << res.time_s * 1e3 << " ms; peak ratio " << res.final_peak_ratio << ", residual "
+      << res.residual << "; tip LE normal "
       << rr.tip_normal_m[0] * 100 << " cm";
     progress.message(m.str());
-    if (!rr.converged) {
+    if (!res.converged) {
       write_run_json("failed", m.str());
       throw SimulationError(m.str() + " (raise relax.max_time_s or relax.tolerance)");
     }

@@ -11,6 +11,7 @@
 #include "solver/io/run_record.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
 #include "solver/mesh/hex_mesh.hpp"
+#include "solver/time/dynamic_relaxation.hpp"
 
 namespace tamale {
 
@@ -32,10 +33,8 @@ void set_impulse_shape(const HexMesh& mesh, const ImpulseConfig& impulse, const 
 
 /// Dynamic-relaxation report (the paper's blade "numerically stopped at several instants").
 struct RelaxReport {
-  bool ran = false, converged = false;
-  int stops = 0;
-  long steps = 0;
-  double time_s = 0, final_peak_ratio = 0, residual = 0;
+  bool ran = false;
+  RelaxationResult result;
   double tip_normal_m[3] = {0, 0, 0};  ///< steady LE, mid-chord, TE normal displacement (Table 3)
 };
 
