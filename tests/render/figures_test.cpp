@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/render/scratch.hpp"
 #include "post/error.hpp"
 #include "post/figures.hpp"
 #include "render/png.hpp"
@@ -17,19 +18,13 @@ using tamale::test::SyntheticRun;
 
 // Each test process removes its scratch directory when it ends.
 namespace {
-struct ScratchCleanup : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_figures_test_" + std::to_string(::getpid())), ec);
-  }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+const auto* const kCleanup = tamale::test::remove_scratch_at_exit("tamale_figures_test_");
 }  // namespace
 
 namespace {
 
 fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("tamale_figures_test_" + std::to_string(::getpid())) / name;
+  fs::path d = tamale::test::scratch_root("tamale_figures_test_") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <cmath>
 
+#include "tests/render/scratch.hpp"
 #include "render/font.hpp"
 #include "render/image.hpp"
 #include "render/osmesa_context.hpp"
@@ -17,18 +18,12 @@ using namespace tamale::render;
 
 // Each test process removes its scratch directory when it ends.
 namespace {
-struct ScratchCleanup : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_render_test_" + std::to_string(::getpid())), ec);
-  }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+const auto* const kCleanup = tamale::test::remove_scratch_at_exit("tamale_render_test_");
 }  // namespace
 
 namespace {
 fs::path temp_dir() {
-  fs::path d = fs::temp_directory_path() / ("tamale_render_test_" + std::to_string(::getpid()));
+  fs::path d = tamale::test::scratch_root("tamale_render_test_");
   fs::create_directories(d);
   return d;
 }

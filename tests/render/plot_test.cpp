@@ -5,6 +5,7 @@
 #include <fstream>
 #include <cmath>
 
+#include "tests/render/scratch.hpp"
 #include "render/colormap.hpp"
 #include "render/plot.hpp"
 #include "render/png.hpp"
@@ -14,13 +15,7 @@ using namespace tamale::render;
 
 // Each test process removes its scratch directory when it ends.
 namespace {
-struct ScratchCleanup : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(fs::temp_directory_path() / ("tamale_plot_test_" + std::to_string(::getpid())), ec);
-  }
-};
-const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+const auto* const kCleanup = tamale::test::remove_scratch_at_exit("tamale_plot_test_");
 }  // namespace
 
 namespace {
@@ -117,7 +112,7 @@ TEST(Plot, SameSpecGivesSameBytes) {
     spec.series.back().x.push_back(i / 500.0);
     spec.series.back().y.push_back(0.5 + 0.4 * std::sin(i / 20.0));
   }
-  const fs::path dir = fs::temp_directory_path() / ("tamale_plot_test_" + std::to_string(::getpid()));
+  const fs::path dir = tamale::test::scratch_root("tamale_plot_test_");
   fs::create_directories(dir);
   write_png(render_plot(spec).image, dir / "a.png", {"t", "tamale", "h"});
   write_png(render_plot(spec).image, dir / "b.png", {"t", "tamale", "h"});
