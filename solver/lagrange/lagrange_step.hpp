@@ -2,6 +2,7 @@
 // difference of eqs. (17)-(18), then the elemental update that also produces the forces of the next level.
 #pragma once
 #include <array>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,15 @@ class LagrangeSolver {
   /// Deterministic sum of ½ m |v|² [J].
   double kinetic_energy() const;
 
+  /// Restart (issue 6; defined in solver_state.cpp): every mutable field a step reads, as named fields of
+  /// solver/io/restart.hpp: both levels of the nodal and element state, forces of the next step, nodal and element
+  /// masses, reference and relaxed positions, the inflow ghost, stable_dt and the half step, and the boundary state
+  /// that evolves (exit pressure, non-reflecting dampers).
+  void save_state(std::ostream& out) const;
+  /// Reads what save_state wrote into a solver built from the same mesh and setup (after initialize_gas for gas);
+  /// throws InputError naming the first field that does not match this model.
+  void load_state(std::istream& in);
+
   NodeFields& nodes() { return nodes_; }
   const NodeFields& nodes() const { return nodes_; }
   const ElementFields& elements() const { return elems_; }
@@ -81,6 +91,9 @@ class LagrangeSolver {
   double omega() const { return omega_; }
 
  private:
+  /// Calls io(name, field) for every field of the restart state in file order, `Self` const for saving (solver_state.cpp).
+  template <class Self, class IO>
+  static void visit_state(Self& self, IO&& io);
   void advance_velocities(double dt_half, double load);
   void apply_velocity_constraints();
   void advance_positions(double dt_half, double dt, double load);

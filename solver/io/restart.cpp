@@ -1,0 +1,126 @@
+// The restart file: header, payload, FNV-1a checksum; atomic write, checked read.
+#include "solver/io/restart.hpp"
+
+#include <array>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "solver/io/atomic_file.hpp"
+
+namespace tamale {
+
+namespace {
+
+constexpr std::array<char, 8> kMagic{'T', 'A', 'M', 'A', 'L', 'E', 'R', 'S'};
+constexpr std::uint32_t kByteOrderMark = 0x01020304u;
+constexpr std::size_t kShaChars = 64;
+
+// FNV-1a (64 bit): cheap and enough to catch a truncated or damaged file (not a cryptographic check).
+std::uint64_t checksum(const std::string& data) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : data) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+template <class T>
+void write_raw(std::ostream& out, const T& v) {
+  out.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
+
+template <class T>
+bool read_raw(std::istream& in, T& v) {
+  return static_cast<bool>(in.read(reinterpret_cast<char*>(&v), sizeof v));
+}
+
+}  // namespace
+
+void write_restart_file(const std::filesystem::path& path, const RestartHeader& h, const std::string& payload) {
+  {
+    std::ofstream out(temp_path(path), std::ios::binary);
+    if (!out) throw SimulationError(path.string() + ": cannot open for writing");
+    out.write(kMagic.data(), kMagic.size());
+    write_raw(out, kRestartFormatVersion);
+    write_raw(out, kByteOrderMark);
+    write_raw(out, h.nodes);
+    write_raw(out, h.elements);
+    std::array<char, kShaChars> sha{};
+    std::memcpy(sha.data(), h.case_sha256.data(), std::min(h.case_sha256.size(), kShaChars));
+    out.write(sha.data(), sha.size());
+    write_raw(out, h.time);
+    write_raw(out, h.step);
+    const std::uint64_t size = payload.size();
+    write_raw(out, size);
+    out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+    write_raw(out, checksum(payload));
+    out.flush();
+    if (!out) throw SimulationError(path.string() + ": write failed");
+  }
+  commit_file(path);
+}
+
+RestartHeader read_restart_file(const std::filesystem::path& path, std::int64_t nodes, std::int64_t elements,
+                                std::string& payload) {
+  const std::string name = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(name + ": cannot open the restart file (restart.file)");
+  auto bad = [&](const std::string& why) { return InputError(name + ": not a usable tamale restart file: " + why); };
+  std::array<char, 8> magic{};
+  if (!in.read(magic.data(), magic.size()) || magic != kMagic) throw bad("no restart.bin header (wrong magic)");
+  std::uint32_t version = 0, bom = 0;
+  if (!read_raw(in, version) || !read_raw(in, bom)) throw bad("the header is truncated");
+  if (bom != kByteOrderMark) throw bad("written on a machine of the other byte order");
+  if (version != kRestartFormatVersion)
+    throw bad("format version " + std::to_string(version) + ", this tamale reads version " +
+              std::to_string(kRestartFormatVersion));
+  RestartHeader h;
+  std::array<char, kShaChars> sha{};
+  std::uint64_t size = 0;
+  if (!read_raw(in, h.nodes) || !read_raw(in, h.elements) || !in.read(sha.data(), sha.size()) || !read_raw(in, h.time) ||
+      !read_raw(in, h.step) || !read_raw(in, size))
+    throw bad("the header is truncated");
+  h.case_sha256.assign(sha.data(), strnlen(sha.data(), sha.size()));
+  if (h.nodes != nodes || h.elements != elements) {
+    std::ostringstream s;
+    s << name << ": the restart state is of a mesh with " << h.nodes << " nodes and " << h.elements
+      << " elements; this case's mesh has " << nodes << " nodes and " << elements
+      << " elements (restart from a run of the same mesh keys)";
+    throw InputError(s.str());
+  }
+  if (size > (std::uint64_t{1} << 40)) throw bad("impossible payload size");
+  payload.resize(size);
+  std::uint64_t sum = 0;
+  if (!in.read(payload.data(), static_cast<std::streamsize>(size)) || !read_raw(in, sum))
+    throw bad("the file is truncated (" + std::to_string(size) + " bytes of state expected)");
+  if (sum != checksum(payload)) throw bad("checksum mismatch (the file is damaged)");
+  return h;
+}
+
+namespace state_io {
+
+void put_name(std::ostream& out, const std::string& name) {
+  const std::uint32_t n = static_cast<std::uint32_t>(name.size());
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(name.data(), n);
+}
+
+void read_bytes(std::istream& in, void* data, std::size_t bytes, const std::string& what) {
+  if (!in.read(static_cast<char*>(data), static_cast<std::streamsize>(bytes)))
+    throw InputError("restart state: truncated in field '" + what + "'");
+}
+
+void expect_name(std::istream& in, const std::string& expected) {
+  std::uint32_t n = 0;
+  read_bytes(in, &n, sizeof n, expected);
+  if (n > 256) throw InputError("restart state: expected field '" + expected + "', found garbage");
+  std::string name(n, '\0');
+  read_bytes(in, name.data(), n, expected);
+  if (name != expected) throw InputError("restart state: expected field '" + expected + "', found '" + name + "'");
+}
+
+}  // namespace state_io
+
+}  // namespace tamale

@@ -1,0 +1,99 @@
+// Restart state of the Lagrange solver (issue 6): the one list of every mutable field advance() reads, saved and
+// loaded as named fields (solver/io/restart.hpp), so a continued run is bit-identical to the uninterrupted one.
+// Both buffer levels are kept: `next` is fully rewritten by a step as the code stands, but saving it costs a few MB
+// and makes the identity independent of that detail. Remapper holds only per-step scratch.
+#include <istream>
+#include <ostream>
+
+#include "solver/io/restart.hpp"
+#include "solver/lagrange/lagrange_step.hpp"
+
+namespace tamale {
+
+template <class Self, class IO>
+void LagrangeSolver::visit_state(Self& s, IO&& io) {
+  auto& n = s.nodes_;
+  auto& e = s.elems_;
+  for (auto* level : {&n.cur, &n.next}) {
+    const std::string p = level == &n.cur ? "nodes.cur." : "nodes.next.";
+    io(p + "x", level->x, false);
+    io(p + "y", level->y, false);
+    io(p + "z", level->z, false);
+    io(p + "vx", level->vx, false);
+    io(p + "vy", level->vy, false);
+    io(p + "vz", level->vz, false);
+  }
+  io("nodes.x0", n.x0, false);
+  io("nodes.y0", n.y0, false);
+  io("nodes.z0", n.z0, false);
+  io("nodes.fx", n.fx, false);
+  io("nodes.fy", n.fy, false);
+  io("nodes.fz", n.fz, false);
+  io("nodes.hx", n.hx, false);
+  io("nodes.hy", n.hy, false);
+  io("nodes.hz", n.hz, false);
+  io("nodes.ex", n.ex, false);
+  io("nodes.ey", n.ey, false);
+  io("nodes.ez", n.ez, false);
+  io("nodes.mass", n.mass, false);
+  io("nodes.inv_mass", n.inv_mass, false);
+  io("nodes.fixed", n.fixed, false);
+  for (auto* level : {&e.cur, &e.next}) {
+    const std::string p = level == &e.cur ? "elements.cur." : "elements.next.";
+    io(p + "sxx", level->sxx, false);
+    io(p + "syy", level->syy, false);
+    io(p + "szz", level->szz, false);
+    io(p + "sxy", level->sxy, false);
+    io(p + "syz", level->syz, false);
+    io(p + "szx", level->szx, false);
+    io(p + "q", level->q, false);
+    io(p + "volume", level->volume, false);
+    io(p + "hourglass", level->hourglass, false);
+    io(p + "energy", level->energy, false);
+    io(p + "energy_lag", level->energy_lag, false);
+  }
+  io("elements.mass", e.mass, false);
+  io("elements.dt_limit", e.dt_limit, false);
+  io("solver.stable_dt", s.stable_dt_, false);
+  io("solver.dt_half", s.dt_half_, false);
+  io("solver.work", s.work_, false);
+  io("solver.remap_report", s.remap_report_, false);
+  io("ale.xref", s.xref_, false);
+  io("ale.yref", s.yref_, false);
+  io("ale.zref", s.zref_, false);
+  io("ale.xr", s.xr_, false);
+  io("ale.yr", s.yr_, false);
+  io("ale.zr", s.zr_, false);
+  io("ale.ghost_density", s.ghost_density_, true);  // allocated at the first step with a non-reflecting inflow
+  io("ale.ghost_energy", s.ghost_energy_, true);
+  auto& bc = s.flow_.boundaries;
+  // The inflow velocity is not state: it is the case's, and a harmonic disturbance sets it from t before each step.
+  io("boundary.outflow.pressure", bc.outflow.pressure, false);  // driven by the consistency loop
+  io("boundary.impedance.u_ref", bc.impedance.u_ref, false);    // from the initial velocity of the run that started
+  io("boundary.impedance.k", bc.impedance.k, false);            // the dampers of the next step
+}
+
+void LagrangeSolver::save_state(std::ostream& out) const {
+  state_io::put(out, "solver.nodes", static_cast<std::int64_t>(nodes_.size()));
+  state_io::put(out, "solver.elements", static_cast<std::int64_t>(elems_.mass.size()));
+  visit_state(*this, [&](const std::string& name, const auto& field, bool) { state_io::put(out, name, field); });
+}
+
+void LagrangeSolver::load_state(std::istream& in) {
+  std::int64_t nn = 0, ne = 0;
+  state_io::get(in, "solver.nodes", nn);
+  state_io::get(in, "solver.elements", ne);
+  if (nn != nodes_.size() || ne != static_cast<std::int64_t>(elems_.mass.size()))
+    throw InputError("restart state: a solver of " + std::to_string(nn) + " nodes and " + std::to_string(ne) +
+                     " elements, this model has " + std::to_string(nodes_.size()) + " and " +
+                     std::to_string(elems_.mass.size()));
+  visit_state(*this, [&](const std::string& name, auto& field, bool resizable) {
+    using T = std::remove_reference_t<decltype(field)>;
+    if constexpr (requires { field.data(); })
+      state_io::get(in, name, field, resizable);
+    else
+      state_io::get<T>(in, name, field);
+  });
+}
+
+}  // namespace tamale
