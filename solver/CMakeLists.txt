@@ -38,3 +38,7 @@ target_sources(tamale_solver PRIVATE mesh/fluid_generators.cpp)
 
 # passage (issue 6): the blade passage mesh
 target_sources(tamale_solver PRIVATE mesh/passage_generator.cpp)
+
+# passage (issue 6): restart state, flow outputs (surface pressure, derived fields, residual)
+target_sources(tamale_solver PRIVATE io/restart.cpp lagrange/solver_state.cpp)
+target_sources(tamale_solver_io PRIVATE io/flow_outputs.cpp)

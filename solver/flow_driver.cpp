@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
@@ -15,7 +16,9 @@
 #include "solver/core/log.hpp"
 #include "solver/element/hex8.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/flow_outputs.hpp"
 #include "solver/io/line_probe.hpp"
+#include "solver/io/restart.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/fluid_generators.hpp"
 #include "solver/mesh/generators.hpp"
@@ -33,43 +36,6 @@ std::string num(double v) {
   std::ostringstream s;
   s << std::setprecision(10) << v;
   return s.str();
-}
-
-// Mass flow [kg/s] and mass-averaged absolute total pressure [Pa] through a face set (outward normal), from the
-// adjacent element's state and the face nodes' velocity; ω × x turns relative into absolute velocity.
-void face_flow(const LagrangeSolver& s, const std::vector<FaceRef>& faces, double omega, double& mdot, double& pt) {
-  const HexMesh& m = s.mesh();
-  const auto& c = s.nodes().cur;
-  double w = 0, wpt = 0;
-  mdot = 0;
-  for (const FaceRef& f : faces) {
-    const Index* nd = m.element_nodes(f.element);
-    Index q[4];
-    for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
-    const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
-    const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
-    const double a[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
-                         0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
-    double u[3] = {0, 0, 0}, x = 0, y = 0;
-    for (int j = 0; j < 4; ++j) {
-      u[0] += 0.25 * c.vx[q[j]];
-      u[1] += 0.25 * c.vy[q[j]];
-      u[2] += 0.25 * c.vz[q[j]];
-      x += 0.25 * c.x[q[j]];
-      y += 0.25 * c.y[q[j]];
-    }
-    const Index e = f.element;
-    const double rho = s.elements().mass[e] / s.elements().cur.volume[e], p = s.pressure(e);
-    const double flux = rho * (u[0] * a[0] + u[1] * a[1] + u[2] * a[2]);
-    mdot += flux;
-    const double ua[3] = {u[0] - omega * y, u[1] + omega * x, u[2]};
-    const IdealGas& g = s.gas_blocks()[s.gas_block_of()[e]].material;
-    const double mach2 = (ua[0] * ua[0] + ua[1] * ua[1] + ua[2] * ua[2]) / (g.gamma * p / rho);
-    const double ptot = p * std::pow(1.0 + 0.5 * (g.gamma - 1.0) * mach2, g.gamma / (g.gamma - 1.0));
-    w += std::fabs(flux);
-    wpt += std::fabs(flux) * ptot;
-  }
-  pt = w > 0 ? wpt / w : 0.0;
 }
 
 // Piecewise-linear interpolation of (xs, ys) at x, constant beyond the ends.
@@ -231,6 +197,32 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     }
   }
   solver_->initialize_gas(rho, e, vx, vy, vz);
+  // The residual's flow-through rate (|u|₀ + c₀)/L of the initial state: mass-averaged nodal speed and element sound
+  // speed, L the axial extent of an annulus or passage, the longest side of a box. From the case, not the restart,
+  // so a continued run normalises as the uninterrupted one did.
+  {
+    const LagrangeSolver& s = *solver_;
+    double m = 0, mu = 0, me = 0, mc = 0;
+    for (Index i = 0; i < nn; ++i) {
+      const double u = std::sqrt(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]);
+      m += s.nodes().mass[i];
+      mu += s.nodes().mass[i] * u;
+    }
+    for (Index k = 0; k < mesh_.num_elements(); ++k) {
+      me += s.elements().mass[k];
+      mc += s.elements().mass[k] * gas.sound_speed(rho[k], s.pressure(k));
+    }
+    const auto [zlo, zhi] = std::minmax_element(mesh_.z.begin(), mesh_.z.end());
+    const double length = annulus ? *zhi - *zlo : std::max({f.lx, f.ly, f.lz});
+    const double speed = (m > 0 ? mu / m : 0.0) + (me > 0 ? mc / me : 0.0);
+    if (speed > 0 && length > 0) residual_rate_ = speed / length;
+  }
+  rho_before_.assign(mesh_.num_elements(), 0.0);
+  if (!flow_.restart_file.empty()) {
+    fs::path file = flow_.restart_file;
+    if (file.is_relative()) file = fs::path(provenance_.case_file).parent_path() / file;
+    load_restart(file);
+  }
 }
 
 RunSummary FlowStudy::run(const fs::path& out) {
@@ -243,8 +235,11 @@ RunSummary FlowStudy::run(const fs::path& out) {
   const double omega = study_.rotor.omega();
   const FlowBoundaries& bc = s.boundaries();
   const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
+  const double gamma = flow_.gamma;
+  const bool passage = flow_.mesh_kind == "passage";
   nlohmann::json run_json = run_record_header(provenance_, mesh_);
   run_json["kind"] = "flow";
+  FlowFields derived;
   auto write_fields = [&](const std::string& name) {
     const auto& c = s.nodes().cur;
     std::vector<double> vel(3 * mesh_.num_nodes()), rho(mesh_.num_elements()), p(mesh_.num_elements());
@@ -257,31 +252,73 @@ RunSummary FlowStudy::run(const fs::path& out) {
       rho[e] = s.elements().mass[e] / s.elements().cur.volume[e];
       p[e] = s.pressure(e);
     }
+    compute_flow_fields(s, omega, derived);
     write_vtu(out / "fields" / (name + ".vtu"), mesh_, c.x, c.y, c.z,
-              {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false}});
+              {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
+               {"velocity_absolute", 3, &derived.velocity_absolute, true},
+               {"mach_relative", 1, &derived.mach_relative, false},
+               {"mach_absolute", 1, &derived.mach_absolute, false},
+               {"temperature", 1, &derived.temperature, false}});
   };
   auto write_run_json = [&](const std::string& status, const std::string& error) {
     write_run_record(out, run_json, {status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps});
   };
+  const bool restarted = !restart_from_.empty();
+  if (restarted)
+    run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
+                           {"from_case_sha256", restart_from_sha_}};
   write_vtu(out / "mesh.vtu", mesh_, mesh_.x, mesh_.y, mesh_.z, {});
   const fs::path history_path = out / "history.csv";
   const std::string history_tmp = temp_path(history_path).string();
   std::ofstream hist(history_tmp);
   hist << "# tamale history v1 (flow)\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# energy_total = internal + kinetic at t^{n+1/2} (compatible update)\n";
-  hist << "t,step,dt,mass,energy_internal,energy_kinetic,energy_total,ke_loss_remap,mdot_in,mdot_out,pt_in,pt_out,pt_ratio,p_exit\n";
-  double ke_loss = 0;
-  auto sample = [&](double t, long step, double dt) {
-    double mdot_in = 0, mdot_out = 0, pt_in = 0, pt_out = 0;
-    if (bc.inflow.active()) face_flow(s, bc.inflow.faces, omega, mdot_in, pt_in);
-    if (bc.outflow.active()) face_flow(s, bc.outflow.faces, omega, mdot_out, pt_out);
-    mdot_in = -mdot_in * sector;  // outward normal: inflow is negative
-    mdot_out *= sector;
+  if (restarted)
+    hist << "# restart: " << restart_from_.string() << " at t = " << num(loop_.t) << " s, step " << loop_.step
+         << " (rows continue after it)\n";
+  hist << "# residual: RMS over air elements of (rho^{n+1} - rho^n)/(rho^{n+1} dt) per flow-through rate "
+       << num(residual_rate_) << " 1/s\n";
+  // Columns are appended at the end only, so older readers keep working.
+  hist << "t,step,dt,mass,energy_internal,energy_kinetic,energy_total,ke_loss_remap,mdot_in,mdot_out,pt_in,pt_out,pt_ratio,"
+          "p_exit,residual,mdot_mismatch,tt_in,tt_out,efficiency\n";
+  LoopState& L = loop_;
+  double last_residual = 0;
+  auto sample = [&](double t, std::int64_t step, double dt, double residual) {
+    FaceFlow in, outf;
+    if (bc.inflow.active()) in = face_flow(s, bc.inflow.faces, omega);
+    if (bc.outflow.active()) outf = face_flow(s, bc.outflow.faces, omega);
+    const double mdot_in = -in.mdot * sector;  // outward normal: inflow is negative
+    const double mdot_out = outf.mdot * sector;
     const double ie = s.gas_internal_energy(), ke = s.kinetic_energy();
+    const double pt_ratio = in.pt > 0 ? outf.pt / in.pt : 0.0;
+    const double mismatch = mdot_in != 0.0 ? std::fabs(mdot_in - mdot_out) / std::fabs(mdot_in) : 0.0;
+    // Isentropic efficiency (pt_ratio^((γ−1)/γ) − 1)/(tt_ratio − 1); 0 where no work is done (|tt_ratio − 1| < 1e-6).
+    const double tt_ratio = in.tt > 0 ? outf.tt / in.tt : 1.0;
+    const double efficiency = std::fabs(tt_ratio - 1.0) > 1e-6 && pt_ratio > 0
+                                  ? (std::pow(pt_ratio, (gamma - 1.0) / gamma) - 1.0) / (tt_ratio - 1.0)
+                                  : 0.0;
     hist << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
-         << num(ke) << ',' << num(ie + ke) << ',' << num(ke_loss) << ',' << num(mdot_in) << ',' << num(mdot_out) << ','
-         << num(pt_in) << ',' << num(pt_out) << ',' << num(pt_in > 0 ? pt_out / pt_in : 0.0) << ','
-         << num(bc.outflow.pressure) << '\n';
+         << num(ke) << ',' << num(ie + ke) << ',' << num(L.ke_loss) << ',' << num(mdot_in) << ',' << num(mdot_out) << ','
+         << num(in.pt) << ',' << num(outf.pt) << ',' << num(pt_ratio) << ',' << num(bc.outflow.pressure) << ','
+         << num(residual) << ',' << num(mismatch) << ',' << num(in.tt) << ',' << num(outf.tt) << ',' << num(efficiency)
+         << '\n';
+    last_residual = residual;
+    return SteadySample{t, residual, mismatch, pt_ratio};
+  };
+  // Steady when, over the last window, every sample had residual and relative pt_ratio spread below the tolerance
+  // and mass flows matching within 0.5 %; the window must be covered (its oldest sample at or before t − window).
+  const double tol = flow_.steady_tolerance, window = flow_.steady_window_s;
+  auto steady = [&](const SteadySample& now) {
+    window_.push_back(now);
+    while (window_.size() > 1 && window_[1].t <= now.t - window * (1 - 1e-12)) window_.erase(window_.begin());
+    if (!(window_.front().t <= now.t - window * (1 - 1e-12))) return false;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const SteadySample& w : window_) {
+      if (!(w.residual < tol) || !(w.mdot_mismatch < 0.005)) return false;
+      lo = std::min(lo, w.pt_ratio);
+      hi = std::max(hi, w.pt_ratio);
+    }
+    return hi - lo < tol * std::fabs(now.pt_ratio);
   };
   // Line probes: every requested time (the end time when none) lands on a step boundary via the step controller.
   std::vector<std::pair<double, int>> probe_times;
@@ -303,48 +340,87 @@ RunSummary FlowStudy::run(const fs::path& out) {
     }
   };
   const double t_end = study_.time.end_s, dt_hist = study_.output.history_interval_s;
-  double t = 0, dt_prev = 0;
-  long step = 0, next_sample = 1;
-  sample(0.0, 0, 0.0);
-  probe(0.0);
-  write_fields("step_000000");
-  progress.start_phase(0.0);
-  while (t < t_end) {
-    double dt = tc.next(s.stable_dt(), dt_prev, t, t_end);
-    if (next_probe < probe_times.size() && t + dt > probe_times[next_probe].first && probe_times[next_probe].first > t)
-      dt = probe_times[next_probe].first - t;  // land on the probe time
-    if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(t + 0.5 * dt);
-    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) {
+  const double dt_restart = flow_.restart_interval_s;
+  // Sampling, probe and checkpoint counters follow from the time alone (the same rule as in the loop), so a continued
+  // run picks them up where the run that wrote restart.bin left them.
+  std::int64_t next_sample = 1, next_checkpoint = 1;
+  while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) ++next_sample;
+  while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) ++next_checkpoint;
+  if (restarted) {
+    while (next_probe < probe_times.size() && probe_times[next_probe].first <= L.t * (1 + 1e-12)) ++next_probe;
+  } else {
+    sample(0.0, 0, 0.0, 0.0);
+    probe(0.0);
+  }
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(L.step));
+  write_fields(name);
+  progress.start_phase(L.t);
+  const std::int64_t first_step = L.step;
+  bool converged = false;
+  double converged_at = 0;
+  while (L.t < t_end) {
+    // The step lands on the end time and on every checkpoint time alike (the two-equal-steps rule of the
+    // controller), so an uninterrupted run passes through the checkpoint as the run that stopped there did.
+    const double target = dt_restart > 0 ? std::min(t_end, static_cast<double>(next_checkpoint) * dt_restart) : t_end;
+    double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
+    if (next_probe < probe_times.size() && L.t + dt > probe_times[next_probe].first && probe_times[next_probe].first > L.t)
+      dt = probe_times[next_probe].first - L.t;  // land on the probe time
+    const bool sampling = static_cast<double>(next_sample) * dt_hist <= (L.t + dt) * (1 + 1e-12);
+    if (sampling) element_densities(s, rho_before_);
+    if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(L.t + 0.5 * dt);
+    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, 0.0)) {
       hist.close();
       write_fields("last_good");
       if (fs::exists(history_tmp)) fs::rename(history_tmp, out / "history.failed.csv");
       std::ostringstream msg;
-      msg << "flow step " << step << ", t = " << t << " s: element " << s.failed_element()
+      msg << "flow step " << L.step << ", t = " << L.t << " s: element " << s.failed_element()
           << " inverted, emptied or non-finite (last good state in " << (out / "fields/last_good.vtu").string() << ")";
+      summary.steps = L.step - first_step;
       write_run_json("failed", msg.str());
       throw SimulationError(msg.str());
     }
-    ke_loss += s.last_remap().kinetic_loss;
+    L.ke_loss += s.last_remap().kinetic_loss;
     if (flow_.consistency) advance_consistency(dt);
-    t += dt;
-    dt_prev = dt;
-    ++step;
+    L.t += dt;
+    L.dt_prev = dt;
+    ++L.step;
     summary.dt_min = std::min(summary.dt_min, dt);
     summary.dt_max = std::max(summary.dt_max, dt);
-    while (next_sample * dt_hist <= t * (1 + 1e-12)) {
-      sample(t, step, dt);
-      ++next_sample;
+    if (sampling) {
+      // Relative density change per unit time, in units of the flow-through rate.
+      const double residual = density_residual(s, rho_before_, dt) / residual_rate_;
+      while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) {
+        const SteadySample now = sample(L.t, L.step, dt, residual);
+        ++next_sample;
+        if (tol > 0 && !converged && steady(now)) {
+          converged = true;
+          converged_at = L.t;
+        }
+      }
     }
-    probe(t);
-    progress.report("flow", t, t_end, step, dt);
+    probe(L.t);
+    progress.report("flow", L.t, t_end, L.step, dt);
+    while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) {
+      ++next_checkpoint;
+      if (L.t < t_end && !converged) save_restart(out / "restart.bin");
+    }
+    if (converged) break;
   }
   hist.close();
   commit_file(history_path);
   write_text_file(out / "line.csv", lines.str());
   write_fields("final");
-  summary.steps = step;
+  save_restart(out / "restart.bin");
+  if (passage) write_text_file(out / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(s), L.t));
+  summary.steps = L.step - first_step;
   summary.wall_s = progress.elapsed();
-  run_json["ke_loss_remap_J"] = ke_loss;
+  run_json["t_end_s"] = L.t;
+  run_json["ke_loss_remap_J"] = L.ke_loss;
+  run_json["converged"] = converged;
+  if (converged) run_json["converged_at_s"] = converged_at;
+  run_json["residual_final"] = last_residual;
+  run_json["steady"] = {{"tolerance", tol}, {"window_s", window}, {"residual_rate_per_s", residual_rate_}};
   if (flow_.consistency) {
     const ConsistencyState c = inflow_state();
     run_json["consistency"] = {{"exit_pressure_Pa", bc.outflow.pressure},
@@ -357,9 +433,44 @@ RunSummary FlowStudy::run(const fs::path& out) {
                                {"inflow_elements_pressure_mean_Pa", c.pressure},
                                {"time_constant_s", flow_.consistency_time_s}};
   }
-  run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
+  run_json["ns_per_element_step"] =
+      summary.steps > 0 ? 1e9 * summary.wall_s / (static_cast<double>(summary.steps) * mesh_.num_elements()) : 0.0;
   write_run_json("ok", "");
   return summary;
+}
+
+// restart.bin: the loop state and the steadiness window, then the solver's state (docs/run-directory.md).
+void FlowStudy::save_restart(const fs::path& file) const {
+  std::ostringstream payload(std::ios::binary);
+  state_io::put(payload, "flow.t", loop_.t);
+  state_io::put(payload, "flow.dt_prev", loop_.dt_prev);
+  state_io::put(payload, "flow.ke_loss", loop_.ke_loss);
+  state_io::put(payload, "flow.step", loop_.step);
+  state_io::put(payload, "flow.steady_window", window_);
+  solver_->save_state(payload);
+  write_restart_file(file, {mesh_.num_nodes(), mesh_.num_elements(), provenance_.case_sha256, loop_.t, loop_.step},
+                     payload.str());
+}
+
+void FlowStudy::load_restart(const fs::path& file) {
+  std::string payload;
+  const RestartHeader h = read_restart_file(file, mesh_.num_nodes(), mesh_.num_elements(), payload);
+  std::istringstream in(payload, std::ios::binary);
+  try {
+    state_io::get(in, "flow.t", loop_.t);
+    state_io::get(in, "flow.dt_prev", loop_.dt_prev);
+    state_io::get(in, "flow.ke_loss", loop_.ke_loss);
+    state_io::get(in, "flow.step", loop_.step);
+    state_io::get(in, "flow.steady_window", window_, true);
+    solver_->load_state(in);
+  } catch (const InputError& e) {
+    throw InputError(file.string() + ": " + e.what());
+  }
+  if (!(study_.time.end_s > loop_.t))
+    throw InputError(file.string() + ": the restart state is at t = " + num(loop_.t) + " s; time.end_s = " +
+                     num(study_.time.end_s) + " s must be later");
+  restart_from_ = file;
+  restart_from_sha_ = h.case_sha256;
 }
 
 // passage (issue 6)

@@ -42,6 +42,7 @@ Loaded load_case(const std::string& path, const std::vector<std::string>& sets) 
 void print_keys() {
   CaseReader reader;
   read_config(reader);
+  read_flow_config(reader);  // a reader without a file documents the flow keys too
   std::cout << "| key | type | default | range / choices | unit | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& d : reader.docs())
     std::cout << "| `" << d.key << "` | " << d.type << " | " << d.default_value << " | " << d.range << " | " << d.unit
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tamale ") + kVersion);
   app.require_subcommand(1);
 
-  std::string case_file, out;
+  std::string case_file, out, restart;
   std::vector<std::string> sets;
   bool quiet = false;
   int threads = 0;
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", sets, "override a case key: --set section.key=value (repeatable), e.g. --set rotor.rpm=10000");
   run_cmd->add_option("-t,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")->check(CLI::PositiveNumber);
   run_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
+  run_cmd->add_option("--restart", restart,
+                      "flow: continue from this restart.bin (same as --set restart.file=PATH; the path is taken "
+                      "relative to the working directory)");
 
   app.add_subcommand("keys", "Print every case-file key with its type, default, range, unit and meaning (Markdown)");
 
@@ -87,6 +91,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (threads > 0) omp_set_num_threads(threads);
+    if (!restart.empty()) {  // a TOML literal string: the path as it is (an absolute path, as the key is case-relative)
+      const std::string p = fs::absolute(restart).lexically_normal().string();
+      if (p.find('\'') != std::string::npos) throw InputError("--restart " + restart + ": a path with a ' is not supported");
+      sets.push_back("restart.file='" + p + "'");
+    }
     const Loaded l = load_case(case_file, sets);
     // --- flow (issue 5): a gas run on its own box mesh ---
     if (l.flow.enabled && app.got_subcommand("run")) {

@@ -12,7 +12,7 @@ FlowConfig read_flow_config(CaseReader& r) {
   FlowConfig c;
   c.enabled = r.choice("case.kind", "blade", {"blade", "flow"},
                        "blade: the blade study (structure in vacuum); flow: a gas run on a box ([fluid] keys)") == "flow";
-  if (!c.enabled) return c;
+  if (!c.enabled && !r.path().empty()) return c;
   c.gamma = r.number("fluid.gamma", 1.4, 1.0001, 5.0, "", "ratio of specific heats of the ideal gas");
   c.gas_constant = r.number("fluid.gas_constant", 287.0, 1e-6, 1e6, "J/(kg K)", "specific gas constant");
   c.q_linear = r.number("fluid.q_linear", 0.1, 0, 10, "", "linear shock-viscosity coefficient");
@@ -135,6 +135,18 @@ FlowConfig read_flow_config(CaseReader& r) {
     l.times = r.numbers(k + "times", std::vector<double>{}, 0, "s", "sample times (empty: the end time)");
     c.lines.push_back(l);
   }
+  // restart and steadiness (issue 6; docs/run-directory.md)
+  c.restart_file = r.string("restart.file", std::string(),
+                            "continue from this restart.bin of an earlier run of the same mesh (relative: to the case "
+                            "file's folder; CLI: tamale run CASE --restart PATH); time runs on from its time to time.end_s");
+  c.restart_interval_s = r.number("output.restart_interval_s", 0.0, 0, inf, "s",
+                                  "flow: also write DIR/restart.bin every this long, the time step landing on each "
+                                  "(0: at the end only)");
+  c.steady_tolerance = r.number("time.steady_tolerance", 0.0, 0, 1, "",
+                                "flow: stop when, over time.steady_window_s, the history residual stayed below this, "
+                                "mdot_mismatch below 0.5 % and pt_ratio varied by less than this relative (0: off)");
+  c.steady_window_s = r.number("time.steady_window_s", 1e-3, 1e-12, 1e3, "s",
+                               "flow: the window over which time.steady_tolerance must hold");
   return c;
 }
 

@@ -56,8 +56,14 @@ struct FlowConfig {
   bool consistency = false;
   double consistency_time_s = 2e-4;
   std::vector<LineProbeConfig> lines;
+  // restart and steadiness (issue 6)
+  std::string restart_file;        ///< restart.file: continue from this restart.bin (relative: to the case file's folder)
+  double restart_interval_s = 0;   ///< output.restart_interval_s: also write restart.bin every this long (0: at the end only)
+  double steady_tolerance = 0;     ///< time.steady_tolerance: stop when steady to this (0: run to time.end_s)
+  double steady_window_s = 1e-3;   ///< time.steady_window_s: how long the steadiness must have held [s]
 };
 
+/// A reader without a file (`tamale keys`) goes on past case.kind to document the flow keys too.
 FlowConfig read_flow_config(CaseReader& reader);
 
 }  // namespace tamale
