@@ -13,6 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "render/colormap.hpp"
 #include "render/osmesa_context.hpp"
 
 namespace tamale::render {
@@ -218,6 +219,70 @@ struct Layout {
   double py(double y) const { return box.bottom - ay.map(y) * (box.bottom - box.top); }
 };
 
+// The colour scale of the fields: value range, bar ticks, and the texture coordinate of a value. Colours come from a
+// 1-D texture (viridis) so that a triangle's colour is the colormap of the linearly interpolated value, not a blend
+// of its corners' colours; bands use nearest sampling of one texel per band, which cuts them at exact iso-lines.
+struct ColorScale {
+  bool shown = false;
+  double lo = 0, hi = 1;
+  int bands = 0;
+  std::string label;
+  std::vector<double> ticks;
+  std::vector<std::string> labels;
+  int texels() const { return bands > 0 ? bands : 256; }
+  double coord(double v) const {
+    const double s = std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+    return bands > 0 ? s : (0.5 + s * 255) / 256;
+  }
+};
+
+ColorScale color_scale_of(const PlotSpec& spec) {
+  ColorScale c;
+  c.shown = spec.color_bar.has_value() || !spec.fields.empty();
+  if (!c.shown) return c;
+  const ColorBar bar = spec.color_bar.value_or(ColorBar{});
+  Range r;
+  for (const auto& f : spec.fields)
+    for (double v : f.values) r.add(v, false);
+  if (!r.valid()) r = Range{0, 1};
+  c.lo = bar.min.value_or(r.lo);
+  c.hi = bar.max.value_or(r.hi);
+  if (!(c.hi > c.lo)) {
+    const double d = std::abs(c.hi) > 0 ? std::abs(c.hi) * 0.05 : 1.0;
+    c.lo -= d;
+    c.hi += d;
+  }
+  c.bands = std::clamp(bar.bands, 0, 256);
+  c.label = bar.label;
+  c.ticks = nice_ticks(c.lo, c.hi, 6);
+  const double step = c.ticks.size() > 1 ? c.ticks[1] - c.ticks[0] : c.hi - c.lo;
+  for (double v : c.ticks) c.labels.push_back(format_tick(v, step));
+  return c;
+}
+
+// Uploads the colormap texture of the scale into the current GL context, bound to GL_TEXTURE_1D.
+unsigned upload_colormap(const ColorScale& c) {
+  const int n = c.texels();
+  std::vector<std::uint8_t> texels(static_cast<std::size_t>(n) * 4);
+  for (int i = 0; i < n; ++i) {
+    const Rgba col = viridis(c.bands > 0 ? (i + 0.5) / n : i / (n - 1.0));
+    texels[4 * i] = col.r;
+    texels[4 * i + 1] = col.g;
+    texels[4 * i + 2] = col.b;
+    texels[4 * i + 3] = 255;
+  }
+  GLuint tex = 0;
+  glGenTextures(1, &tex);
+  glBindTexture(GL_TEXTURE_1D, tex);
+  const GLint filter = c.bands > 0 ? GL_NEAREST : GL_LINEAR;
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexImage1D(GL_TEXTURE_1D, 0, GL_RGBA8, n, 0, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+  glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
+  return tex;
+}
+
 std::string decade_label(double k) { return std::to_string(static_cast<long>(std::lround(k))); }
 
 int text_width_of_ticks(const Font& font, const AxisLayout& a, int px) {
@@ -256,11 +321,19 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   if (spec.width < 64 || spec.height < 64) throw std::invalid_argument("plot size must be at least 64x64 px");
   for (const auto& s : spec.series)
     if (s.x.size() != s.y.size()) throw std::invalid_argument("series '" + s.label + "' has x and y of different length");
+  for (const auto& f : spec.fields) {
+    if (f.values.size() != f.points.size()) throw std::invalid_argument("field mesh has points and values of different length");
+    for (const auto& t : f.triangles)
+      for (int k : t)
+        if (k < 0 || static_cast<std::size_t>(k) >= f.points.size())
+          throw std::invalid_argument("field mesh triangle refers to vertex " + std::to_string(k) + " of " +
+                                      std::to_string(f.points.size()));
+  }
   const Font font(spec.font);
   const int ss = std::clamp(spec.supersample, 1, 4);
 
   Layout L;
-  const double scale = std::min(spec.width / 1600.0, spec.height / 1000.0);
+  const double scale = spec.text_scale > 0 ? spec.text_scale : std::min(spec.width / 1600.0, spec.height / 1000.0);
   L.tick_px = std::max(10, static_cast<int>(std::lround(24 * scale)));
   L.label_px = std::max(11, static_cast<int>(std::lround(28 * scale)));
   L.title_px = std::max(12, static_cast<int>(std::lround(32 * scale)));
@@ -278,6 +351,11 @@ RenderedPlot render_plot(const PlotSpec& spec) {
       rx.add(q[0], spec.x.log);
       ry.add(q[1], spec.y.log);
     }
+  for (const auto& f : spec.fields)
+    for (const auto& q : f.points) {
+      rx.add(q[0], spec.x.log);
+      ry.add(q[1], spec.y.log);
+    }
   for (const auto& v : spec.vlines) rx.add(v.x, spec.x.log);
   if (spec.y.log && ry.valid() && !spec.y.min) ry.lo = std::max(ry.lo, ry.hi * 1e-12);
   if (!spec.y.log && ry.valid() && !spec.y.min && !spec.y.max && !spec.equal_aspect) {
@@ -291,6 +369,15 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   const int pad = static_cast<int>(std::lround(18 * scale)) + 4;
   L.box.left = pad + L.label_px + pad + text_width_of_ticks(font, L.ay, L.tick_px) + pad / 2;
   L.box.right = spec.width - pad - std::max(text_width_of_ticks(font, L.ax, L.tick_px) / 2, pad);
+  // The colour bar, right of the axes: gap, bar, tick labels, rotated label.
+  const ColorScale cscale = color_scale_of(spec);
+  const double tick = 12 * scale + 4, minor_tick = tick * 0.55;
+  const double gap = tick * 0.6 + 4;
+  const int bar_w = static_cast<int>(std::lround(34 * scale)) + 4;
+  int bar_tick_w = 0;
+  for (const auto& s : cscale.labels) bar_tick_w = std::max(bar_tick_w, font.measure(s, L.tick_px).width);
+  if (cscale.shown)
+    L.box.right -= bar_w + static_cast<int>(gap) + bar_tick_w + pad / 2 + (cscale.label.empty() ? 0 : L.label_px) + pad;
   L.box.top = (spec.title.empty() ? pad : pad + L.title_px + pad);
   L.box.bottom = spec.height - (pad + L.label_px + pad / 2 + L.tick_px + pad);
   if (L.box.right - L.box.left < 20 || L.box.bottom - L.box.top < 20)
@@ -379,6 +466,8 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
 
   const PixelBox& B = L.box;
+  const double bar_left = B.right + std::max(text_width_of_ticks(font, L.ax, L.tick_px) / 2, pad) + pad / 2.0;
+  const double bar_right = bar_left + bar_w;
   const auto hline = [](double x0, double x1, double y) { glVertex2d(x0, y); glVertex2d(x1, y); };
   const auto vline = [](double x, double y0, double y1) { glVertex2d(x, y0); glVertex2d(x, y1); };
   const auto axis_px_x = [&](double t) { return B.left + (t - L.ax.lo) / (L.ax.hi - L.ax.lo) * (B.right - B.left); };
@@ -396,6 +485,21 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   // Data is clipped to the axes box (GL's scissor box is in bottom-up window pixels of the big buffer).
   glEnable(GL_SCISSOR_TEST);
   glScissor(B.left * ss, (spec.height - B.bottom) * ss, (B.right - B.left) * ss, (B.bottom - B.top) * ss);
+  GLuint colormap = 0;
+  if (cscale.shown) {
+    colormap = upload_colormap(cscale);
+    glEnable(GL_TEXTURE_1D);
+    glBegin(GL_TRIANGLES);
+    for (const auto& f : spec.fields)
+      for (const auto& t : f.triangles)
+        for (int k : t) {
+          const auto& q = f.points[static_cast<std::size_t>(k)];
+          glTexCoord1d(cscale.coord(f.values[static_cast<std::size_t>(k)]));
+          glVertex2d(L.px(q[0]), L.py(q[1]));
+        }
+    glEnd();
+    glDisable(GL_TEXTURE_1D);
+  }
   for (const auto& p : spec.polygons) {
     set_color(p.fill);
     glBegin(GL_POLYGON);
@@ -436,8 +540,32 @@ RenderedPlot render_plot(const PlotSpec& spec) {
   }
   glDisable(GL_SCISSOR_TEST);
 
+  if (cscale.shown) {
+    glEnable(GL_TEXTURE_1D);
+    glBegin(GL_QUADS);
+    glTexCoord1d(cscale.coord(cscale.lo));
+    glVertex2d(bar_left, B.bottom);
+    glVertex2d(bar_right, B.bottom);
+    glTexCoord1d(cscale.coord(cscale.hi));
+    glVertex2d(bar_right, B.top);
+    glVertex2d(bar_left, B.top);
+    glEnd();
+    glDisable(GL_TEXTURE_1D);
+    glDeleteTextures(1, &colormap);
+    set_color({0, 0, 0, 255});
+    glLineWidth(static_cast<float>(1.4 * ss));
+    glBegin(GL_LINE_LOOP);
+    glVertex2d(bar_left, B.top); glVertex2d(bar_right, B.top); glVertex2d(bar_right, B.bottom); glVertex2d(bar_left, B.bottom);
+    glEnd();
+    glBegin(GL_LINES);
+    for (double v : cscale.ticks) {
+      const double Y = B.bottom - (v - cscale.lo) / (cscale.hi - cscale.lo) * (B.bottom - B.top);
+      hline(bar_right - minor_tick, bar_right, Y);
+    }
+    glEnd();
+  }
+
   // Frame and ticks (inward, on all four sides).
-  const double tick = 12 * scale + 4, minor_tick = tick * 0.55;
   set_color({0, 0, 0, 255});
   glLineWidth(static_cast<float>(1.6 * ss));
   glBegin(GL_LINE_LOOP);
@@ -488,7 +616,15 @@ RenderedPlot render_plot(const PlotSpec& spec) {
 
   // --- text ---
   const Rgba ink{0, 0, 0, 255};
-  const double gap = tick * 0.6 + 4;
+  if (cscale.shown) {
+    for (std::size_t i = 0; i < cscale.ticks.size(); ++i) {
+      const double Y = B.bottom - (cscale.ticks[i] - cscale.lo) / (cscale.hi - cscale.lo) * (B.bottom - B.top);
+      font.draw(img, cscale.labels[i], L.tick_px, bar_right + gap, Y, ink, Anchor::middle_left);
+    }
+    if (!cscale.label.empty())
+      font.draw(img, cscale.label, L.label_px, bar_right + gap + bar_tick_w + pad / 2.0, 0.5 * (B.top + B.bottom), ink,
+                Anchor::top_center, true);
+  }
   for (std::size_t i = 0; i < L.ax.ticks.size(); ++i) {
     const double X = axis_px_x(L.ax.ticks[i]);
     if (L.ax.log) draw_decade(img, font, L.ax.ticks[i], L.tick_px, X, B.bottom + gap, Anchor::top_center, ink);

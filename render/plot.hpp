@@ -52,6 +52,22 @@ struct Annotation {
   Rgba color{0, 0, 0, 255};
 };
 
+/// A scalar field on triangles in data units (contour pictures), coloured through viridis by the plot's ColorBar
+/// range: smoothly (the value interpolated linearly across each triangle, then mapped) or in equal bands (filled
+/// contours whose boundaries are the exact iso-lines of the piecewise-linear field).
+struct FieldMesh {
+  std::vector<std::array<double, 2>> points;  ///< vertices in data units
+  std::vector<double> values;                 ///< one per vertex
+  std::vector<std::array<int, 3>> triangles;  ///< vertex indices
+};
+
+/// The colour scale of the plot's fields, drawn as a bar right of the axes with ticks and a label.
+struct ColorBar {
+  std::string label;                 ///< with units, e.g. "relative Mach number"
+  std::optional<double> min, max;    ///< value range; otherwise the fields' range
+  int bands = 0;                     ///< 0: smooth; n > 0: n equal colour bands (filled contours)
+};
+
 struct AxisSpec {
   std::string label;                 ///< with units, e.g. "time [ms]"
   bool log = false;                  ///< base-10 axis, ticks at decades
@@ -65,6 +81,8 @@ struct PlotSpec {
   std::string title;
   AxisSpec x, y;
   std::vector<Series> series;        ///< drawn in order, later on top
+  std::vector<FieldMesh> fields;     ///< drawn first (below polygons and series); coloured by color_bar
+  std::optional<ColorBar> color_bar; ///< shown when set or when there are fields
   std::vector<Polygon> polygons;     ///< drawn below the series
   std::vector<VerticalLine> vlines;
   std::vector<Annotation> annotations;
@@ -73,6 +91,7 @@ struct PlotSpec {
   LegendPlace legend = LegendPlace::automatic;  ///< automatic: the corner covering the fewest data points
   std::filesystem::path font = default_font_path();
   int supersample = 3;               ///< GL pass at this multiple of the size, box-filtered down
+  double text_scale = 0;             ///< text and margin size relative to 1600x1000; 0: min(width/1600, height/1000)
 };
 
 /// The axes rectangle in output pixels: data x maps left..right, data y bottom..top.

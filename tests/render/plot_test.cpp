@@ -140,3 +140,38 @@ TEST(Plot, BadInputThrowsClearly) {
   spec.y.min = -1.0;
   EXPECT_THROW(render_plot(spec), std::invalid_argument);
 }
+
+// A field on two triangles covering the axes, value = x: in bands each band's centre has the band's viridis colour,
+// smooth it follows viridis continuously; the colour bar takes room right of the axes.
+TEST(Plot, FieldMeshIsColouredByValueInBandsOrSmoothly) {
+  PlotSpec spec;
+  spec.width = 800;
+  spec.height = 500;
+  spec.grid = false;
+  spec.x = {"x [-]", false, 0.0, 1.0};
+  spec.y = {"y [-]", false, 0.0, 1.0};
+  spec.fields.push_back({{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {0, 1, 1, 0}, {{0, 1, 2}, {0, 2, 3}}});
+  spec.color_bar = ColorBar{"value [-]", 0.0, 1.0, 4};
+  const RenderedPlot banded = render_plot(spec);
+  const PixelBox& b = banded.axes;
+  EXPECT_LT(b.right, 800 - 90);  // room for the bar, its ticks and label
+  const int row = (b.top + b.bottom) / 2;
+  for (int band = 0; band < 4; ++band) {
+    const int x = b.left + static_cast<int>((band + 0.5) / 4 * (b.right - b.left));
+    const Rgba got = banded.image.at(x, row), want = viridis((band + 0.5) / 4);
+    EXPECT_NEAR(got.r, want.r, 3) << band;
+    EXPECT_NEAR(got.g, want.g, 3) << band;
+    EXPECT_NEAR(got.b, want.b, 3) << band;
+  }
+  spec.color_bar->bands = 0;
+  const RenderedPlot smooth = render_plot(spec);
+  for (double v : {0.1, 0.37, 0.8}) {
+    const int x = b.left + static_cast<int>(v * (b.right - b.left));
+    const Rgba got = smooth.image.at(x, row), want = viridis(v);
+    EXPECT_NEAR(got.r, want.r, 6) << v;
+    EXPECT_NEAR(got.g, want.g, 6) << v;
+    EXPECT_NEAR(got.b, want.b, 6) << v;
+  }
+  spec.fields[0].triangles.push_back({0, 1, 7});
+  EXPECT_THROW(render_plot(spec), std::invalid_argument);
+}
