@@ -11,6 +11,8 @@ add_library(tamale_post
   damping.cpp
   compare.cpp
   report.cpp
+  riemann_exact.cpp
+  line_csv.cpp
 )
 add_library(tamale::post ALIAS tamale_post)
 target_link_libraries(tamale_post

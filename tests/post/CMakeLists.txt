@@ -1,7 +1,8 @@
 # post tests: unit (each module), verification (known-answer signals of the issue), cli (tamale-post on the
 # synthetic reference runs in tests/data/post, written by make_reference.cpp).
 set(TAMALE_TEST_LIBS tamale::post)
-tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit.cpp test_compare.cpp)
+tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit.cpp test_compare.cpp test_riemann.cpp
+  test_line_csv.cpp)
 tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp)
 target_compile_definitions(tamale_post_verification PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
