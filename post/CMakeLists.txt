@@ -24,7 +24,7 @@ target_link_libraries(tamale-post PRIVATE tamale::post tamale::warnings CLI11::C
 
 # figures.cpp belongs to the render helper; build the subcommand only once both it and tamale::render exist.
 if(TARGET tamale::render AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/figures.cpp)
-  add_library(tamale_post_figures figures.cpp)
+  add_library(tamale_post_figures figures.cpp flow_figures.cpp)
   add_library(tamale::post_figures ALIAS tamale_post_figures)
   target_link_libraries(tamale_post_figures
     PUBLIC tamale::post

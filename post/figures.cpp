@@ -30,6 +30,8 @@
 
 #include "post/damping.hpp"
 #include "post/error.hpp"
+#include "post/figure_writer.hpp"
+#include "post/flow_figures.hpp"
 #include "post/series.hpp"
 #include "render/colormap.hpp"
 #include "render/mesh_view.hpp"
@@ -43,7 +45,6 @@ namespace r = tamale::render;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 // ---------- what a run is ----------
 
@@ -60,6 +61,10 @@ struct Run {
   Medium medium = Medium::vacuum;
   std::string case_hash;
   double hourglass_q = std::numeric_limits<double>::quiet_NaN();
+  bool gas_only = false;            ///< a flow run (run.json "kind": "flow") without the blade response column
+  FlowSet flow_set = FlowSet::other;
+  bool mesh_has_blade = true;       ///< run.json mesh.blocks names a "blade" block (or does not list blocks)
+  nlohmann::json run_json;
 };
 
 std::string lower(std::string s) {
@@ -136,6 +141,21 @@ std::string rpm_text(double rpm) {
   return (n < 0 ? "-" : "") + out + " rpm";
 }
 
+// The column names of a history.csv (its first line that is not metadata), read without validating the rows.
+std::vector<std::string> history_header(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line.front() == '#') continue;
+    std::vector<std::string> names;
+    std::stringstream ss(line);
+    std::string item;
+    while (std::getline(ss, item, ',')) names.push_back(item.substr(0, item.find_last_not_of(" \r") + 1));
+    return names;
+  }
+  return {};
+}
+
 Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& options) {
   Run run;
   run.dir = dir;
@@ -153,7 +173,18 @@ Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& option
   run.has_mesh = fs::is_directory(dir) && fs::is_regular_file(dir / "mesh.vtu");
   if (!has_history && !run.has_mesh)
     throw InputError("figures: " + dir.string() + " has neither history.csv nor mesh.vtu");
-  if (has_history) run.series = read_series(dir);
+  // A gas-only flow run (Sod tube, acoustic duct, steady passage) has a short history of flow diagnostics, read by
+  // its own figure set; a flow run that carries the blade response goes through the paper's vacuum/in-flow pairs.
+  const auto kind = run_json.is_object() ? run_json.find("kind") : run_json.end();
+  const bool flow_kind = run_json.is_object() && kind != run_json.end() && kind->is_string() && kind->get<std::string>() == "flow";
+  if (flow_kind) {
+    const auto names = has_history ? history_header(dir / "history.csv") : std::vector<std::string>{};
+    run.gas_only = std::find(names.begin(), names.end(), options.column) == names.end();
+    if (run.gas_only) run.flow_set = flow_set_of(run_json, dir);
+    if (const auto* blocks = find_key(run_json, "blocks"); blocks && blocks->is_array())
+      run.mesh_has_blade = std::find(blocks->begin(), blocks->end(), nlohmann::json("blade")) != blocks->end();
+  }
+  if (has_history && !run.gas_only) run.series = read_series(dir);
   const std::map<std::string, std::string> meta = run.series ? run.series->metadata : std::map<std::string, std::string>{};
 
   if (auto it = meta.find("rpm"); it != meta.end()) run.rpm = std::stod(it->second);
@@ -170,6 +201,7 @@ Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& option
       break;
     }
   run.medium = medium_of(meta, run_json, dir);
+  run.run_json = std::move(run_json);
   if (index < options.names.size()) {
     run.name = options.names[index];
     run.named = true;
@@ -209,39 +241,7 @@ const std::vector<double>& ms_axis(const std::vector<double>& t, std::vector<dou
   return storage;
 }
 
-class Writer {
- public:
-  Writer(fs::path dir, const FigureOptions& o) : dir_(std::move(dir)), options_(o) {}
-
-  /// Runs draw() (which renders the image), writes it as PNG and records it; analysis errors become skips.
-  void figure(const std::string& file, const std::string& caption, const std::string& case_hash,
-              const std::function<r::Image()>& draw) {
-    const auto t0 = Clock::now();
-    try {
-      const r::Image img = draw();
-      r::write_png(img, dir_ / file, {caption, std::string("tamale-post ") + tamale::kVersion, case_hash});
-      records_.push_back({file, caption, std::chrono::duration<double>(Clock::now() - t0).count()});
-    } catch (const AnalysisError& e) {
-      skipped_.push_back(file + ": " + e.what());
-    }
-  }
-  /// Lists a figure that could not be drawn, with the reason, in index.md.
-  void skip(const std::string& file, const std::string& why) { skipped_.push_back(file + ": " + why); }
-  r::PlotSpec plot() const {
-    r::PlotSpec p;
-    p.width = options_.width;
-    p.height = options_.height;
-    return p;
-  }
-  std::vector<FigureRecord>& records() { return records_; }
-  const std::vector<std::string>& skipped() const { return skipped_; }
-
- private:
-  fs::path dir_;
-  const FigureOptions& options_;
-  std::vector<FigureRecord> records_;
-  std::vector<std::string> skipped_;
-};
+using Writer = FigureWriter;
 
 AnalysisOptions analysis_options(const FigureOptions& o) {
   AnalysisOptions a;
@@ -274,12 +274,6 @@ std::string impulse_text(const std::string& impulse) {
   if (impulse == "both") return "bending/torsion impulse";
   if (impulse.empty()) return "impulse";
   return impulse + " impulse";
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
 }
 
 // Figs. 4, 5: tip response of vacuum runs with one impulse mode at several speeds.
@@ -489,8 +483,23 @@ r::HexMesh blade_only(const r::HexMesh& mesh) {
   return out;
 }
 
+// Fig. 2 needs a blade in the mesh and Fig. 2b a displacement field: a gas-only passage run gets Fig. 3 alone.
 void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
   const r::HexMesh mesh = read_vtu_mesh(run.dir / "mesh.vtu");
+  if (run.gas_only && !run.mesh_has_blade) {
+    w.figure("fig03_tip_section.png", "Finite element mesh of the air at the blade tip (cf. Fig. 3)", run.case_hash, [&] {
+      const r::SectionView sec = r::tip_section(mesh, 100.0, {{205, 228, 245, 255}, {176, 184, 196, 255}}, 2);
+      r::PlotSpec p = w.plot();
+      p.title = "Finite element mesh of the air at the blade tip";
+      p.x.label = sec.x_name + " [cm]";
+      p.y.label = sec.y_name + " [cm]";
+      p.polygons = sec.polygons;
+      p.equal_aspect = true;
+      p.grid = false;
+      return r::render_plot(p).image;
+    });
+    return;
+  }
   const r::HexMesh blade = blade_only(mesh);
   const std::string counts = std::to_string(blade.hexes.size()) + " hexahedra, " + std::to_string(blade.points.size()) +
                              " nodes (" + run.name + ")";
@@ -514,7 +523,7 @@ void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
     return r::render_plot(p).image;
   });
   // The last field dump, coloured by displacement magnitude (the mode shape of a free vibration).
-  if (const fs::path fields = run.dir / "fields"; fs::is_directory(fields)) {
+  if (const fs::path fields = run.dir / "fields"; !run.gas_only && fs::is_directory(fields)) {
     std::vector<fs::path> steps;
     for (const auto& e : fs::directory_iterator(fields))
       if (e.path().extension() == ".vtu") steps.push_back(e.path());
@@ -555,15 +564,16 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
   const AnalysisOptions aopt = analysis_options(options);
 
   // Figs. 2-3: the first run with a mesh.
+  // (a gas-only flow run's box of air is no blade; a passage run's air has the blade's hole at the tip)
   for (const Run& run : loaded)
-    if (run.has_mesh) {
+    if (run.has_mesh && (!run.gas_only || run.flow_set == FlowSet::passage)) {
       draw_mesh_set(w, run, options);
       break;
     }
 
   std::vector<const Run*> vacuum, flow;
   for (const Run& run : loaded) {
-    if (!run.series) continue;
+    if (!run.series || run.gas_only) continue;
     (void)run.series->column(options.column);  // a missing column is an input error, named now
     (run.medium == Medium::flow ? flow : vacuum).push_back(&run);
   }
@@ -661,13 +671,24 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     }
   }
 
+  // The gas-only flow runs: Sod, acoustic decay, passage flow.
+  std::vector<FlowRun> gas;
+  for (const Run& run : loaded)
+    if (run.gas_only) gas.push_back({run.dir, run.name, run.case_hash, run.run_json, run.flow_set});
+  if (!gas.empty()) draw_flow_figures(w, gas);
+
   std::vector<FigureRecord>& records = w.records();
   std::ofstream index(out_dir / "index.md");
   if (!index) throw InputError("figures: cannot write " + (out_dir / "index.md").string());
   index << "# Figures\n\nDrawn by tamale-post " << tamale::kVersion << " from:\n\n";
-  for (const Run& run : loaded)
-    index << "- `" << run.dir.string() << "`: " << (run.medium == Medium::flow ? "in flow" : "vacuum") << ", "
-          << rpm_text(run.rpm) << ", " << impulse_text(run.impulse) << (run.has_mesh ? ", mesh" : "") << "\n";
+  for (const Run& run : loaded) {
+    if (run.gas_only)
+      index << "- `" << run.dir.string() << "`: flow run, " << flow_set_name(run.flow_set) << ", " << rpm_text(run.rpm)
+            << (run.has_mesh ? ", mesh" : "") << "\n";
+    else
+      index << "- `" << run.dir.string() << "`: " << (run.medium == Medium::flow ? "in flow" : "vacuum") << ", "
+            << rpm_text(run.rpm) << ", " << impulse_text(run.impulse) << (run.has_mesh ? ", mesh" : "") << "\n";
+  }
   index << "\n| file | figure | time [s] |\n|---|---|---|\n";
   for (const auto& rec : records) index << "| [" << rec.file << "](" << rec.file << ") | " << rec.caption << " | "
                                         << fmt("%.2f", rec.seconds) << " |\n";

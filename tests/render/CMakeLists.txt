@@ -11,6 +11,8 @@ if(TARGET tamale::post_figures)
   tamale_add_test(tamale_figures_tests unit
     figures_test.cpp
     synthetic_runs.cpp
+    flow_figures_test.cpp
+    flow_runs.cpp
   )
   target_link_libraries(tamale_figures_tests PRIVATE tamale::post_figures tamale::render VTK::IOXML VTK::CommonDataModel)
 endif()
