@@ -114,6 +114,7 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
   b.q_linear = f.q_linear;
   b.q_quadratic = f.q_quadratic;
   b.hourglass_q = f.hourglass_q;
+  b.hourglass_orthogonal = f.hourglass_orthogonal;
   for (Index e = 0; e < mesh_.num_elements(); ++e) b.elements.push_back(e);
   setup.blocks.push_back(std::move(b));
   setup.ale = {f.ale, f.relax, f.ke_to_internal, f.second_order};

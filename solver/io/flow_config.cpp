@@ -18,6 +18,8 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.q_linear = r.number("fluid.q_linear", 0.1, 0, 10, "", "linear shock-viscosity coefficient");
   c.q_quadratic = r.number("fluid.q_quadratic", 1.0, 0, 10, "", "quadratic shock-viscosity coefficient");
   c.hourglass_q = r.number("fluid.hourglass_q", 0.05, 0, 1, "", "hourglass coefficient Q_hg of eq. (15) for the gas");
+  c.hourglass_orthogonal = r.choice("fluid.hourglass_basis", "table1", {"table1", "orthogonal"},
+                                    "gas hourglass shape vectors: the paper's Table 1 Γ, or Γ made orthogonal to linear fields") == "orthogonal";
   c.mesh_kind = r.choice("fluid.mesh.kind", "box", {"box", "annulus", "passage"},
                          "box: [0,lx]x[0,ly]x[0,lz]; annulus: a sector of one blade passage about +z (hub/tip slip, "
                          "periodic sides, inflow at z = 0, outflow at z = length); passage: the fluid around the rigid "

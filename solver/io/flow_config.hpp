@@ -19,6 +19,7 @@ struct FlowConfig {
   bool enabled = false;            ///< case.kind == "flow"
   double gamma = 1.4, gas_constant = 287.0;
   double q_linear = 0.1, q_quadratic = 1.0, hourglass_q = 0.05;
+  bool hourglass_orthogonal = false;  ///< fluid.hourglass_basis = "orthogonal" (GasBlock::hourglass_orthogonal)
   // mesh: a box [0,lx]×[0,ly]×[0,lz] of nx×ny×nz hexahedra (face sets xmin … zmax), or an annular sector of one
   // blade passage (solver/mesh/fluid_generators.hpp: face sets inflow, outflow, hub, tip, periodic_low/high)
   std::string mesh_kind = "box";

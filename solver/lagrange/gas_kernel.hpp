@@ -94,6 +94,8 @@ inline void gas_lagrange_element(const GasKernelData& d, const GasBlock& b, doub
 
 /// Forces of the next level from the gas state on the final mesh of this level (x1, u^{n+1/2} in v1):
 /// eq. (11) with σ = −p I and eq. (15); the element's stable Δt (Lagrangian and advection limits, p. 5).
+/// `OrthogonalHourglass`: the hourglass shape vectors of hex8::compute_hourglass_shapes (GasBlock::hourglass_orthogonal).
+template <bool OrthogonalHourglass>
 inline void gas_force_element(const GasKernelData& d, const GasBlock& b, Index e) noexcept {
   const Index* nd = d.conn + 8 * static_cast<std::size_t>(e);
   hex8::Nodal x, y, z, vx, vy, vz;
@@ -120,7 +122,7 @@ inline void gas_force_element(const GasKernelData& d, const GasBlock& b, Index e
   if (b.hourglass_q > 0.0) {
     double h[3][4];
     double gamma[4][8];
-    hex8::compute_hourglass_shapes<false>(x, y, z, g, gamma);
+    hex8::compute_hourglass_shapes<OrthogonalHourglass>(x, y, z, g, gamma);
     compute_hourglass_rates(gamma, vx, vy, vz, h);  // eq. (14)
     const double scale = density * std::cbrt(volume * volume);
     for (int i = 0; i < 3; ++i)

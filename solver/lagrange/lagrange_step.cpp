@@ -359,7 +359,10 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
                          at.vz.data(), n.fx.data(), n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
                          &st, &st, elems_.mass.data(), elems_.dt_limit.data()};
   for (const auto& b : flow_.blocks)
-    for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element(gd, b, e); });
+    if (b.hourglass_orthogonal)
+      for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element<true>(gd, b, e); });
+    else
+      for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element<false>(gd, b, e); });
   // Open boundaries: p_b on the face, ¼ of −p_b A per node (inflow only when non-reflecting: else its velocity is set).
   FlowBoundaries& bc = flow_.boundaries;
   ImpedanceNodes& imp = bc.impedance;

@@ -1,5 +1,5 @@
 # Gas (Euler ALE) verification and input tests.
-tamale_add_test(tamale_fluid_tests verification sod_test.cpp conservation_test.cpp pulse_test.cpp rotating_test.cpp acoustic_test.cpp one_thread.cpp)
+tamale_add_test(tamale_fluid_tests verification sod_test.cpp conservation_test.cpp pulse_test.cpp rotating_test.cpp acoustic_test.cpp hourglass_basis_test.cpp one_thread.cpp)
 target_link_libraries(tamale_fluid_tests PRIVATE tamale::solver)
 tamale_add_test(tamale_fluid_cli cli bad_input_test.cpp consistency_test.cpp)
 target_link_libraries(tamale_fluid_cli PRIVATE tamale::solver)
