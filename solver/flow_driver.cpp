@@ -284,6 +284,11 @@ RunSummary FlowStudy::run(const fs::path& out) {
           "p_exit,residual,mdot_mismatch,tt_in,tt_out,efficiency\n";
   LoopState& L = loop_;
   double last_residual = 0;
+  // The history's flow columns of this run, for run.json's time_average (a passage flow can keep a small limit cycle;
+  // its mean over whole periods is the steady state the paper reports).
+  constexpr std::array<const char*, 7> kAveraged{"mdot_in", "mdot_out", "pt_in", "pt_out", "pt_ratio", "p_exit",
+                                                 "efficiency"};
+  std::vector<std::array<double, 1 + kAveraged.size()>> averaged;
   auto sample = [&](double t, std::int64_t step, double dt, double residual) {
     FaceFlow in, outf;
     if (bc.inflow.active()) in = face_flow(s, bc.inflow.faces, omega);
@@ -304,6 +309,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
          << num(residual) << ',' << num(mismatch) << ',' << num(in.tt) << ',' << num(outf.tt) << ',' << num(efficiency)
          << '\n';
     last_residual = residual;
+    averaged.push_back({t, mdot_in, mdot_out, in.pt, outf.pt, pt_ratio, bc.outflow.pressure, efficiency});
     return SteadySample{t, residual, mismatch, pt_ratio};
   };
   // Steady when, over the last window, every sample had residual and relative pt_ratio spread below the tolerance
@@ -422,6 +428,23 @@ RunSummary FlowStudy::run(const fs::path& out) {
   if (converged) run_json["converged_at_s"] = converged_at;
   run_json["residual_final"] = last_residual;
   run_json["steady"] = {{"tolerance", tol}, {"window_s", window}, {"residual_rate_per_s", residual_rate_}};
+  {  // mean, min and max over the last output.average_window_s of this run's samples (serial, fixed order)
+    std::size_t first = averaged.size();
+    while (first > 0 && averaged[first - 1][0] >= L.t - flow_.average_window_s * (1 + 1e-12)) --first;
+    nlohmann::json avg = {{"from_s", first < averaged.size() ? averaged[first][0] : L.t},
+                          {"to_s", L.t},
+                          {"samples", averaged.size() - first}};
+    for (std::size_t k = 0; k < kAveraged.size() && first < averaged.size(); ++k) {
+      double sum = 0, lo = INFINITY, hi = -INFINITY;
+      for (std::size_t i = first; i < averaged.size(); ++i) {
+        sum += averaged[i][k + 1];
+        lo = std::min(lo, averaged[i][k + 1]);
+        hi = std::max(hi, averaged[i][k + 1]);
+      }
+      avg[kAveraged[k]] = {{"mean", sum / static_cast<double>(averaged.size() - first)}, {"min", lo}, {"max", hi}};
+    }
+    run_json["time_average"] = avg;
+  }
   if (flow_.consistency) {
     const ConsistencyState c = inflow_state();
     run_json["consistency"] = {{"exit_pressure_Pa", bc.outflow.pressure},

@@ -149,6 +149,9 @@ FlowConfig read_flow_config(CaseReader& r) {
                                 "mdot_mismatch below 0.5 % and pt_ratio varied by less than this relative (0: off)");
   c.steady_window_s = r.number("time.steady_window_s", 1e-3, 1e-12, 1e3, "s",
                                "flow: the window over which time.steady_tolerance must hold");
+  c.average_window_s = r.number("output.average_window_s", 1e-3, 1e-12, 1e3, "s",
+                                "flow: run.json time_average (mean, min, max of the history's flow columns) over the "
+                                "run's last this long; a whole number of periods of any remaining oscillation");
   return c;
 }
 

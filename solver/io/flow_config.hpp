@@ -62,6 +62,7 @@ struct FlowConfig {
   double restart_interval_s = 0;   ///< output.restart_interval_s: also write restart.bin every this long (0: at the end only)
   double steady_tolerance = 0;     ///< time.steady_tolerance: stop when steady to this (0: run to time.end_s)
   double steady_window_s = 1e-3;   ///< time.steady_window_s: how long the steadiness must have held [s]
+  double average_window_s = 1e-3;  ///< output.average_window_s: run.json time_average over the run's last this long [s]
 };
 
 /// A reader without a file (`tamale keys`) goes on past case.kind to document the flow keys too.

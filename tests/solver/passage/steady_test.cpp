@@ -73,6 +73,24 @@ TEST(PassageSteady, CoarsePassageSettlesWithMassFlowInEqualOut) {
       }
     EXPECT_LT((hi - lo) / std::fabs(last.at(c)), 0.01) << c;
   }
+  // run.json time_average: the means of the history rows of the last output.average_window_s (steady.toml: 2.4 ms),
+  // recomputed here from history.csv (10 significant digits).
+  std::ifstream rj(out + "/run.json");
+  const nlohmann::json run = nlohmann::json::parse(rj);
+  const auto& avg = run.at("time_average");
+  for (const char* c : {"mdot_in", "mdot_out", "pt_ratio", "p_exit"}) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : h)
+      if (r.at("t") >= last.at("t") - 2.4e-3 * (1 + 1e-12)) {
+        sum += r.at(c);
+        ++n;
+      }
+    EXPECT_EQ(avg.at("samples").get<int>(), n);
+    EXPECT_NEAR(avg.at(c).at("mean").get<double>(), sum / n, 1e-8 * std::fabs(sum / n)) << c;
+    EXPECT_LE(avg.at(c).at("min").get<double>(), avg.at(c).at("mean").get<double>());
+    EXPECT_GE(avg.at(c).at("max").get<double>(), avg.at(c).at("mean").get<double>());
+  }
   std::system(("rm -rf " + out).c_str());
 }
 
