@@ -27,7 +27,7 @@ def fmt(x, spec=".4g"):
 
 
 bend, tors, hg = load(out / "modes_bending.json"), load(out / "modes_torsion.json"), load(out / "modes_hourglass.json")
-lines = ["# tamale demo: the reference blade in vacuum", ""]
+lines = ["# tamale demo: the reference blade in vacuum and the steady passage flow", ""]
 first = load(out / "vacuum_bending_0rpm" / "run.json")
 lines += [f"tamale {first['version']}; case `{first['case_file']}` (sha256 `{first['case_sha256'][:16]}…`); "
           f"mesh {first['mesh']['elements']} hexahedra, {first['mesh']['nodes']} nodes; total wall time {wall_s} s "
@@ -56,6 +56,29 @@ for i, label in enumerate(("viscous, eq. (15), Q_hg = 0.10", "stiffness (bending
         if m:
             lines.append(f"| {label} | {name} | {m['frequency_hz']:.1f} | {fmt(m['zeta'])} | {fmt(m.get('zeta_uncertainty'))} "
                          f"| {fmt(m.get('zeta_alt'))} | {fmt(m.get('zeta_alt_uncertainty'))} | {paper} |")
+passage = out / "passage_steady" / "run.json"
+if passage.exists():
+    pj = load(passage)
+    avg = pj["time_average"]
+    lines += ["", "## Steady design-point flow through one passage (rigid blade, `steady.toml`)", "",
+              f"{pj['mesh']['elements']} air hexahedra, {pj['steps']} steps to t = {pj['t_end_s'] * 1e3:.1f} ms in "
+              f"{pj['wall_time_s']:.0f} s on {pj['threads']} threads; converged by the residual criterion: "
+              f"{'yes' if pj['converged'] else 'no'}. Means over {avg['from_s'] * 1e3:.2f}-{avg['to_s'] * 1e3:.2f} ms "
+              f"(run.json time_average), range in brackets:", "",
+              "| | tamale | paper |", "|---|---|---|"]
+    def row(label, key, paper, spec):
+        a = avg[key]
+        lines.append(f"| {label} | {format(a['mean'], spec)} ({format(a['min'], spec)}-{format(a['max'], spec)}) | {paper} |")
+    row("mass flow in [kg/s]", "mdot_in", "5.234", ".4f")
+    row("mass flow out [kg/s]", "mdot_out", "5.225", ".4f")
+    row("inflow total pressure [Pa]", "pt_in", "1.020e5", ".0f")
+    row("outflow total pressure [Pa]", "pt_out", "1.354e5", ".0f")
+    row("total-pressure ratio", "pt_ratio", "1.33", ".3f")
+    row("exit static pressure [Pa]", "p_exit", "1.227e5", ".0f")
+    row("isentropic efficiency", "efficiency", "-", ".3f")
+    pidx = out / "figures-passage" / "index.md"
+    if pidx.exists():
+        lines += ["", "### Passage figures", "", pidx.read_text().replace("](", "](figures-passage/")]
 lines += ["", "## Full tamale-post tables", ""]
 for f in ("modes_bending.md", "modes_torsion.md", "modes_hourglass.md"):
     lines += [f"### {f}", "", (out / f).read_text(), ""]
