@@ -486,11 +486,12 @@ r::HexMesh blade_only(const r::HexMesh& mesh) {
 // Fig. 2 needs a blade in the mesh and Fig. 2b a displacement field: a gas-only passage run gets Fig. 3 alone.
 void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
   const r::HexMesh mesh = read_vtu_mesh(run.dir / "mesh.vtu");
-  if (run.gas_only && !run.mesh_has_blade) {
-    w.figure("fig03_tip_section.png", "Finite element mesh of the air at the blade tip (cf. Fig. 3)", run.case_hash, [&] {
-      const r::SectionView sec = r::tip_section(mesh, 100.0, {{205, 228, 245, 255}, {176, 184, 196, 255}}, 2);
+  // Fig. 3: the section of the mesh on the tip cylinder, blocks in the given colours.
+  const auto tip_section_figure = [&](const std::string& title, const std::vector<r::Rgba>& colors) {
+    w.figure("fig03_tip_section.png", title + " (cf. Fig. 3)", run.case_hash, [&] {
+      const r::SectionView sec = r::tip_section(mesh, 100.0, colors, 2);
       r::PlotSpec p = w.plot();
-      p.title = "Finite element mesh of the air at the blade tip";
+      p.title = title;
       p.x.label = sec.x_name + " [cm]";
       p.y.label = sec.y_name + " [cm]";
       p.polygons = sec.polygons;
@@ -498,6 +499,9 @@ void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
       p.grid = false;
       return r::render_plot(p).image;
     });
+  };
+  if (run.gas_only && !run.mesh_has_blade) {
+    tip_section_figure("Finite element mesh of the air at the blade tip", {{205, 228, 245, 255}, {176, 184, 196, 255}});
     return;
   }
   const r::HexMesh blade = blade_only(mesh);
@@ -511,17 +515,7 @@ void draw_mesh_set(Writer& w, const Run& run, const FigureOptions& o) {
     v.caption = counts;
     return r::render_mesh(blade, v);
   });
-  w.figure("fig03_tip_section.png", "Finite element mesh at the blade tip (cf. Fig. 3)", run.case_hash, [&] {
-    const r::SectionView sec = r::tip_section(mesh, 100.0, {{176, 184, 196, 255}, {205, 228, 245, 255}}, 2);
-    r::PlotSpec p = w.plot();
-    p.title = "Finite element mesh at the blade tip";
-    p.x.label = sec.x_name + " [cm]";
-    p.y.label = sec.y_name + " [cm]";
-    p.polygons = sec.polygons;
-    p.equal_aspect = true;
-    p.grid = false;
-    return r::render_plot(p).image;
-  });
+  tip_section_figure("Finite element mesh at the blade tip", {{176, 184, 196, 255}, {205, 228, 245, 255}});
   // The last field dump, coloured by displacement magnitude (the mode shape of a free vibration).
   if (const fs::path fields = run.dir / "fields"; !run.gas_only && fs::is_directory(fields)) {
     std::vector<fs::path> steps;

@@ -985,6 +985,27 @@ void draw_passage_history(FigureWriter& w, const std::vector<const FlowRun*>& ru
     for (double& v : t) v *= 1e3;
     return t;
   };
+  // A dotted grey line at the design or paper value across the first run's time span, and the y range fitted
+  // around every series and that value (room above for the legend).
+  const auto finish_convergence_plot = [&](r::PlotSpec& p, const std::string& label, double value, double top) {
+    double lo = value, hi = value;
+    for (const r::Series& s : p.series)
+      for (double v : s.y) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    r::Series d;
+    d.label = label;
+    d.x = {time_ms(hs.front().s).front(), time_ms(hs.front().s).back()};
+    d.y = {value, value};
+    d.color = {90, 90, 90, 255};
+    d.style = r::LineStyle::dotted;
+    d.line_width = 2;
+    p.series.push_back(std::move(d));
+    const double span = std::max(hi - lo, 1e-3);
+    p.y.min = lo - 0.05 * span;
+    p.y.max = hi + top * span;
+  };
   w.figure("fig_passage_mass_flow.png",
            "Convergence to the steady design point: mass flow through the inflow and outflow planes (whole annulus) "
            "against time; " + list_join(summary, "; ") + "; paper 5.234 / 5.225 kg/s, design 5.216 kg/s",
@@ -993,7 +1014,6 @@ void draw_passage_history(FigureWriter& w, const std::vector<const FlowRun*>& ru
              p.title = "Passage flow: mass flow, inflow and outflow";
              p.x.label = "time [ms]";
              p.y.label = "mass flow [kg/s]";
-             double lo = 5.216, hi = 5.216;
              for (std::size_t i = 0; i < hs.size(); ++i)
                for (const char* c : {"mdot_in", "mdot_out"}) {
                  r::Series s;
@@ -1003,23 +1023,9 @@ void draw_passage_history(FigureWriter& w, const std::vector<const FlowRun*>& ru
                  s.color = r::series_color(2 * i + (std::string(c) == "mdot_in" ? 0 : 1));
                  s.style = std::string(c) == "mdot_in" ? r::LineStyle::solid : r::LineStyle::dashed;
                  s.line_width = 2.4;
-                 for (double v : s.y) {
-                   lo = std::min(lo, v);
-                   hi = std::max(hi, v);
-                 }
                  p.series.push_back(std::move(s));
                }
-             r::Series d;
-             d.label = "design 5.216 kg/s";
-             d.x = {time_ms(hs.front().s).front(), time_ms(hs.front().s).back()};
-             d.y = {5.216, 5.216};
-             d.color = {90, 90, 90, 255};
-             d.style = r::LineStyle::dotted;
-             d.line_width = 2;
-             p.series.push_back(std::move(d));
-             const double span = std::max(hi - lo, 1e-3);
-             p.y.min = lo - 0.05 * span;
-             p.y.max = hi + 0.35 * span;
+             finish_convergence_plot(p, "design 5.216 kg/s", 5.216, 0.35);
              return r::render_plot(p).image;
            });
   w.figure("fig_passage_pt_ratio.png",
@@ -1030,7 +1036,6 @@ void draw_passage_history(FigureWriter& w, const std::vector<const FlowRun*>& ru
              p.title = "Passage flow: total-pressure ratio";
              p.x.label = "time [ms]";
              p.y.label = "total-pressure ratio pt_out / pt_in";
-             double lo = 1.33, hi = 1.33;
              for (std::size_t i = 0; i < hs.size(); ++i) {
                r::Series s;
                s.label = hs[i].run->name;
@@ -1038,23 +1043,9 @@ void draw_passage_history(FigureWriter& w, const std::vector<const FlowRun*>& ru
                s.y = hs[i].s.column("pt_ratio");
                s.color = r::series_color(i);
                s.line_width = 2.4;
-               for (double v : s.y) {
-                 lo = std::min(lo, v);
-                 hi = std::max(hi, v);
-               }
                p.series.push_back(std::move(s));
              }
-             r::Series d;
-             d.label = "paper 1.33";
-             d.x = {time_ms(hs.front().s).front(), time_ms(hs.front().s).back()};
-             d.y = {1.33, 1.33};
-             d.color = {90, 90, 90, 255};
-             d.style = r::LineStyle::dotted;
-             d.line_width = 2;
-             p.series.push_back(std::move(d));
-             const double span = std::max(hi - lo, 1e-3);
-             p.y.min = lo - 0.05 * span;
-             p.y.max = hi + 0.3 * span;
+             finish_convergence_plot(p, "paper 1.33", 1.33, 0.3);
              return r::render_plot(p).image;
            });
 }
