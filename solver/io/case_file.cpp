@@ -95,6 +95,18 @@ CaseReader::CaseReader(const std::string& path, const std::vector<std::string>& 
     for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
       toml::node* next = cur->get(parts[i]);
       if (!next) next = cur->insert(parts[i], toml::table{}).first->second.as_table();
+      if (auto* tables = next->as_array(); tables && tables->is_array_of_tables()) {
+        // [[name]] tables are addressed by index: output.line.0.count
+        std::string name;
+        for (std::size_t j = 0; j <= i; ++j) name += (j ? "." : "") + parts[j];
+        char* end = nullptr;
+        const long k = i + 2 < parts.size() ? std::strtol(parts[i + 1].c_str(), &end, 10) : -1;
+        if (k < 0 || *end != '\0' || static_cast<std::size_t>(k) >= tables->size())
+          throw InputError("--set " + o + ": '" + name + "' is an array of " + std::to_string(tables->size()) +
+                           " tables in " + path + "; address one by its index, e.g. " + name + ".0.<key>");
+        next = tables->get(static_cast<std::size_t>(k));
+        ++i;
+      }
       if (!next->is_table()) throw InputError("--set " + o + ": '" + parts[i] + "' is not a table in " + path);
       cur = next->as_table();
     }

@@ -88,3 +88,30 @@ TEST(CaseFile, SyntaxErrorNamesTheLine) {
 }
 
 TEST(CaseFile, MissingFileIsAnInputError) { EXPECT_THROW(CaseReader("/nonexistent/case.toml", {}), InputError); }
+
+// [[name]] tables are reached by index from the command line (output.line.0.count); a bad index names the array size.
+TEST(CaseFile, OverridesReachArraysOfTablesByIndex) {
+  const std::string p = write_case("lines", std::string(kGood) +
+                                                "[[output.line]]\nstart = [0, 0, 0]\nend = [1, 0, 0]\ncount = 10\n"
+                                                "[[output.line]]\nstart = [0, 0, 0]\nend = [0, 1, 0]\n");
+  CaseReader r(p, {"output.line.1.count=25", "output.line.0.times=[0.5e-3]"});
+  EXPECT_EQ(r.integer("output.line.0.count", 100, 1, 1000, ""), 10);
+  EXPECT_EQ(r.integer("output.line.1.count", 100, 1, 1000, ""), 25);
+  EXPECT_EQ(r.numbers("output.line.0.times", std::vector<double>{}, 0, "s", ""), std::vector<double>{0.5e-3});
+  CaseReader zero(p, {"output.line.1.count=0"});  // out of range: the error names the override
+  zero.integer("output.line.1.count", 100, 1, 1000, "");
+  try {
+    zero.finish();
+    ADD_FAILURE() << "count 0 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("command line (--set output.line.1.count=0)"), std::string::npos) << e.what();
+  }
+  for (const char* bad : {"output.line.2.count=5", "output.line.count=5", "output.line.x.count=5"}) {
+    try {
+      CaseReader(p, {bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("is an array of 2 tables"), std::string::npos) << e.what();
+    }
+  }
+}
