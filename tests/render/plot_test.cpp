@@ -22,13 +22,19 @@ namespace {
 bool is_background(Rgba c) { return c.r > 250 && c.g > 250 && c.b > 250; }
 bool is_dark(Rgba c) { return c.r < 100 && c.g < 100 && c.b < 100; }
 
-PlotSpec horizontal_line_spec() {
+// 800 × 500 unit axes [0, 1]² without grid, nothing drawn yet.
+PlotSpec unit_axes_spec() {
   PlotSpec spec;
   spec.width = 800;
   spec.height = 500;
   spec.grid = false;
   spec.x = {"x [-]", false, 0.0, 1.0};
   spec.y = {"y [-]", false, 0.0, 1.0};
+  return spec;
+}
+
+PlotSpec horizontal_line_spec() {
+  PlotSpec spec = unit_axes_spec();
   spec.series.push_back({"", {0.0, 1.0}, {0.5, 0.5}, {0, 0, 0, 255}, LineStyle::solid, 2.0});
   return spec;
 }
@@ -144,12 +150,7 @@ TEST(Plot, BadInputThrowsClearly) {
 // A field on two triangles covering the axes, value = x: in bands each band's centre has the band's viridis colour,
 // smooth it follows viridis continuously; the colour bar takes room right of the axes.
 TEST(Plot, FieldMeshIsColouredByValueInBandsOrSmoothly) {
-  PlotSpec spec;
-  spec.width = 800;
-  spec.height = 500;
-  spec.grid = false;
-  spec.x = {"x [-]", false, 0.0, 1.0};
-  spec.y = {"y [-]", false, 0.0, 1.0};
+  PlotSpec spec = unit_axes_spec();
   spec.fields.push_back({{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {0, 1, 1, 0}, {{0, 1, 2}, {0, 2, 3}}});
   spec.color_bar = ColorBar{"value [-]", 0.0, 1.0, 4};
   const RenderedPlot banded = render_plot(spec);
