@@ -232,7 +232,13 @@ RunSummary FlowStudy::run(const fs::path& out) {
   RunSummary summary;
   summary.dt_min = INFINITY;
   LagrangeSolver& s = *solver_;
-  const TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
+  TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
+  // Start-up ramp of the CFL factor (time.cfl_start → time.cfl over time.cfl_ramp_s): a function of t alone, so a
+  // continued run takes the same steps.
+  const auto cfl_at = [&](double t) {
+    const double ramp = flow_.cfl_ramp_s, cfl = study_.time.cfl;
+    return ramp > 0 && t < ramp ? flow_.cfl_start + (cfl - flow_.cfl_start) * (t / ramp) : cfl;
+  };
   const double omega = study_.rotor.omega();
   const FlowBoundaries& bc = s.boundaries();
   const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
@@ -370,6 +376,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
     // The step lands on the end time and on every checkpoint time alike (the two-equal-steps rule of the
     // controller), so an uninterrupted run passes through the checkpoint as the run that stopped there did.
     const double target = dt_restart > 0 ? std::min(t_end, static_cast<double>(next_checkpoint) * dt_restart) : t_end;
+    tc.cfl = cfl_at(L.t);
     double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
     if (next_probe < probe_times.size() && L.t + dt > probe_times[next_probe].first && probe_times[next_probe].first > L.t)
       dt = probe_times[next_probe].first - L.t;  // land on the probe time

@@ -61,6 +61,9 @@ struct FlowConfig {
   std::string restart_file;        ///< restart.file: continue from this restart.bin (relative: to the case file's folder)
   double restart_interval_s = 0;   ///< output.restart_interval_s: also write restart.bin every this long (0: at the end only)
   double steady_tolerance = 0;     ///< time.steady_tolerance: stop when steady to this (0: run to time.end_s)
+  /// time.cfl_start, time.cfl_ramp_s: the CFL factor rises linearly from cfl_start to time.cfl over the first
+  /// cfl_ramp_s of the run (0: no ramp), for an impulsive start (a supersonic relative inflow meeting the blade).
+  double cfl_start = 0.5, cfl_ramp_s = 0;
   double steady_window_s = 1e-3;   ///< time.steady_window_s: how long the steadiness must have held [s]
   double average_window_s = 1e-3;  ///< output.average_window_s: run.json time_average over the run's last this long [s]
 };

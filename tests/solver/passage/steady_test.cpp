@@ -134,3 +134,40 @@ TEST(PassageSteady, SteadyCaseBladeIsTheVacuumCasesBlade) {
 }
 
 }  // namespace
+
+namespace {
+
+// The history of a coarse-passage run of 0.3 ms (samples every 10 µs) with extra --set options.
+std::vector<std::map<std::string, double>> coarse_history(const std::string& tag, const std::string& sets) {
+  const std::string out = "/tmp/tamale_passage_ramp_" + tag + "_" + std::to_string(::getpid());
+  const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale run " + kCase + " -o " + out +
+                          " -q --threads 1 --set mesh.span_elements=4 --set mesh.chord_elements=8"
+                          " --set fluid.mesh.upstream_elements=3 --set fluid.mesh.downstream_elements=3"
+                          " --set fluid.mesh.suction_elements=3 --set fluid.mesh.pressure_elements=3"
+                          " --set time.end_s=3e-4 --set output.history_interval_s=1e-5 " + sets + " > /dev/null 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  auto h = read_history(out + "/history.csv");
+  std::system(("rm -rf " + out).c_str());
+  return h;
+}
+
+double dt_at(const std::vector<std::map<std::string, double>>& h, double t) {
+  for (const auto& r : h)
+    if (r.at("t") >= t * (1 - 1e-9)) return r.at("dt");
+  return NAN;
+}
+
+}  // namespace
+
+// time.cfl_start / time.cfl_ramp_s: the step starts at cfl_start/cfl of the plain run's and reaches it after the ramp.
+TEST(PassageSteady, CflRampStartsSmallAndEndsAtTheCaseCfl) {
+  const auto plain = coarse_history("plain", "");
+  const auto ramped = coarse_history("ramped", "--set time.cfl_start=0.3 --set time.cfl_ramp_s=1e-4");
+  ASSERT_GT(plain.size(), 25u);
+  ASSERT_GT(ramped.size(), 25u);
+  const double early = dt_at(ramped, 1e-5) / dt_at(plain, 1e-5);  // CFL 0.36 against 0.9 at 10 µs
+  const double late = dt_at(ramped, 2.5e-4) / dt_at(plain, 2.5e-4);
+  std::printf("dt ramped / plain: %.3f at 10 us, %.3f at 250 us\n", early, late);
+  EXPECT_LT(early, 0.6);
+  EXPECT_NEAR(late, 1.0, 0.1);
+}
