@@ -14,7 +14,7 @@
 
 #include "solver/core/error.hpp"
 #include "solver/core/log.hpp"
-#include "solver/element/hex8.hpp"
+#include "solver/mesh/face_geometry.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/flow_outputs.hpp"
 #include "solver/io/line_probe.hpp"
@@ -54,12 +54,10 @@ void face_set_normals(const HexMesh& m, const std::vector<FaceRef>& faces, std::
   ny.assign(m.num_nodes(), 0.0);
   nz.assign(m.num_nodes(), 0.0);
   for (const FaceRef& f : faces) {
-    const Index* nd = m.element_nodes(f.element);
     Index q[4];
-    for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
-    const double d1[3] = {m.x[q[2]] - m.x[q[0]], m.y[q[2]] - m.y[q[0]], m.z[q[2]] - m.z[q[0]]};
-    const double d2[3] = {m.x[q[3]] - m.x[q[1]], m.y[q[3]] - m.y[q[1]], m.z[q[3]] - m.z[q[1]]};
-    const double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+    face_nodes(m, f, q);
+    double a[3];
+    face_area_vector(m.x.data(), m.y.data(), m.z.data(), q, a);
     for (int j = 0; j < 4; ++j) {
       nx[q[j]] += a[0];
       ny[q[j]] += a[1];

@@ -9,7 +9,7 @@
 
 #include "solver/core/error.hpp"
 #include "solver/core/parallel.hpp"
-#include "solver/element/hex8.hpp"
+#include "solver/mesh/face_geometry.hpp"
 
 namespace tamale {
 
@@ -18,11 +18,6 @@ namespace {
 const IdealGas& gas_of(const LagrangeSolver& s, Index e) {
   const int b = s.gas_block_of()[e];
   return s.gas_blocks()[b >= 0 ? b : 0].material;
-}
-
-void face_nodes(const HexMesh& m, const FaceRef& f, Index (&q)[4]) {
-  const Index* nd = m.element_nodes(f.element);
-  for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
 }
 
 }  // namespace
@@ -35,10 +30,8 @@ FaceFlow face_flow(const LagrangeSolver& s, const std::vector<FaceRef>& faces, d
   for (const FaceRef& f : faces) {
     Index q[4];
     face_nodes(m, f, q);
-    const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
-    const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
-    const double a[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
-                         0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
+    double a[3];
+    face_area_vector(c.x.data(), c.y.data(), c.z.data(), q, a);
     double u[3] = {0, 0, 0}, x = 0, y = 0;
     for (int j = 0; j < 4; ++j) {
       u[0] += 0.25 * c.vx[q[j]];

@@ -11,6 +11,7 @@
 #include "solver/core/error.hpp"
 #include "solver/core/parallel.hpp"
 #include "solver/element/hex8.hpp"
+#include "solver/mesh/face_geometry.hpp"
 #include "solver/ale/relax.hpp"
 #include "solver/lagrange/gas_kernel.hpp"
 #include "solver/lagrange/solid_kernel.hpp"
@@ -369,13 +370,10 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
   std::fill(imp.k.begin(), imp.k.end(), 0.0);
   auto load_faces = [&](const std::vector<FaceRef>& faces, double p_ref, bool impedance) {
     for (const FaceRef& f : faces) {
-      const Index* nd = mesh_.element_nodes(f.element);
       Index q[4];
-      for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
-      const double d1[3] = {at.x[q[2]] - at.x[q[0]], at.y[q[2]] - at.y[q[0]], at.z[q[2]] - at.z[q[0]]};
-      const double d2[3] = {at.x[q[3]] - at.x[q[1]], at.y[q[3]] - at.y[q[1]], at.z[q[3]] - at.z[q[1]]};
-      const double a[3] = {0.5 * (d1[1] * d2[2] - d1[2] * d2[1]), 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]),
-                           0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
+      face_nodes(mesh_, f, q);
+      double a[3];
+      face_area_vector(at.x.data(), at.y.data(), at.z.data(), q, a);
       for (int j = 0; j < 4; ++j) {
         n.fx[q[j]] -= 0.25 * p_ref * a[0];
         n.fy[q[j]] -= 0.25 * p_ref * a[1];
@@ -470,12 +468,10 @@ void LagrangeSolver::initialize_gas(const std::vector<double>& density, const st
   const PeriodicLinks& pl = flow_.boundaries.periodic;
   auto add_faces = [&](const std::vector<FaceRef>& faces, const Inflow* inflow) {
     for (const FaceRef& f : faces) {
-      const Index* nd = mesh_.element_nodes(f.element);
       Index q[4];
-      for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[f.face][j]];
-      const double d1[3] = {c.x[q[2]] - c.x[q[0]], c.y[q[2]] - c.y[q[0]], c.z[q[2]] - c.z[q[0]]};
-      const double d2[3] = {c.x[q[3]] - c.x[q[1]], c.y[q[3]] - c.y[q[1]], c.z[q[3]] - c.z[q[1]]};
-      const double a[3] = {d1[1] * d2[2] - d1[2] * d2[1], d1[2] * d2[0] - d1[0] * d2[2], d1[0] * d2[1] - d1[1] * d2[0]};
+      face_nodes(mesh_, f, q);
+      double a[3];  // summed per node and normalised below
+      face_area_vector(c.x.data(), c.y.data(), c.z.data(), q, a);
       for (int j = 0; j < 4; ++j) {
         const Index m = pl.master_of.empty() ? q[j] : pl.master_of[q[j]];
         if (m != q[j]) continue;  // a slave's faces load its master through K only (same axial normal)
