@@ -55,6 +55,14 @@ struct Font::Impl {
     if (FT_Set_Pixel_Sizes(face, 0, static_cast<FT_UInt>(px)) != 0) throw RenderError("FreeType: cannot set size");
   }
 
+  /// Kerning between two glyphs [1/64 px], 0 without kerning data; measure and rasterize place glyphs alike.
+  long kerning(FT_UInt prev, FT_UInt gi) const {
+    if (!prev || !gi || !FT_HAS_KERNING(face)) return 0;
+    FT_Vector k;
+    FT_Get_Kerning(face, prev, gi, FT_KERNING_DEFAULT, &k);
+    return k.x;
+  }
+
   TextExtent measure(const std::vector<char32_t>& text, int px) const {
     set_size(px);
     TextExtent e;
@@ -64,11 +72,7 @@ struct Font::Impl {
     FT_UInt prev = 0;
     for (char32_t cp : text) {
       const FT_UInt gi = FT_Get_Char_Index(face, cp);
-      if (prev && gi && FT_HAS_KERNING(face)) {
-        FT_Vector k;
-        FT_Get_Kerning(face, prev, gi, FT_KERNING_DEFAULT, &k);
-        pen += k.x;
-      }
+      pen += kerning(prev, gi);
       if (FT_Load_Glyph(face, gi, FT_LOAD_DEFAULT) == 0) pen += face->glyph->advance.x;
       prev = gi;
     }
@@ -88,11 +92,7 @@ struct Font::Impl {
     FT_UInt prev = 0;
     for (char32_t cp : text) {
       const FT_UInt gi = FT_Get_Char_Index(face, cp);
-      if (prev && gi && FT_HAS_KERNING(face)) {
-        FT_Vector k;
-        FT_Get_Kerning(face, prev, gi, FT_KERNING_DEFAULT, &k);
-        pen += k.x;
-      }
+      pen += kerning(prev, gi);
       prev = gi;
       if (FT_Load_Glyph(face, gi, FT_LOAD_RENDER) != 0) continue;
       const FT_GlyphSlot g = face->glyph;
