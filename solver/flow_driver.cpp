@@ -225,57 +225,92 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
 }
 
 RunSummary FlowStudy::run(const fs::path& out) {
-  fs::create_directories(out / "fields");
   Progress progress(quiet_, study_.output.progress_interval_s);
-  RunSummary summary;
-  summary.dt_min = INFINITY;
+  RunOutputs o = open_outputs(out);
   LagrangeSolver& s = *solver_;
+  LoopState& L = loop_;
   TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
-  // Start-up ramp of the CFL factor (time.cfl_start → time.cfl over time.cfl_ramp_s): a function of t alone, so a
-  // continued run takes the same steps.
-  const auto cfl_at = [&](double t) {
-    const double ramp = flow_.cfl_ramp_s, cfl = study_.time.cfl;
-    return ramp > 0 && t < ramp ? flow_.cfl_start + (cfl - flow_.cfl_start) * (t / ramp) : cfl;
-  };
-  const double omega = study_.rotor.omega();
-  const FlowBoundaries& bc = s.boundaries();
-  const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
-  const double gamma = flow_.gamma;
-  const bool passage = flow_.mesh_kind == "passage";
-  nlohmann::json run_json = run_record_header(provenance_, mesh_);
-  run_json["kind"] = "flow";
-  FlowFields derived;
-  auto write_fields = [&](const std::string& name) {
-    const auto& c = s.nodes().cur;
-    std::vector<double> vel(3 * mesh_.num_nodes()), rho(mesh_.num_elements()), p(mesh_.num_elements());
-    for (Index i = 0; i < mesh_.num_nodes(); ++i) {
-      vel[3 * i] = c.vx[i];
-      vel[3 * i + 1] = c.vy[i];
-      vel[3 * i + 2] = c.vz[i];
+  const double t_end = study_.time.end_s, dt_hist = study_.output.history_interval_s;
+  const double dt_restart = flow_.restart_interval_s;
+  // Sampling, probe and checkpoint counters follow from the time alone (the same rule as in the loop), so a continued
+  // run picks them up where the run that wrote restart.bin left them.
+  std::int64_t next_sample = 1, next_checkpoint = 1;
+  while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) ++next_sample;
+  while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) ++next_checkpoint;
+  if (!restart_from_.empty()) {
+    while (o.next_probe < o.probe_times.size() && o.probe_times[o.next_probe].first <= L.t * (1 + 1e-12))
+      ++o.next_probe;
+  } else {
+    sample_history(o, 0.0, 0, 0.0, 0.0);
+    probe_lines(o, 0.0);
+  }
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(L.step));
+  write_fields(o, name);
+  progress.start_phase(L.t);
+  bool converged = false;
+  double converged_at = 0;
+  while (L.t < t_end) {
+    // The step lands on the end time and on every checkpoint time alike (the two-equal-steps rule of the
+    // controller), so an uninterrupted run passes through the checkpoint as the run that stopped there did.
+    const double target = dt_restart > 0 ? std::min(t_end, static_cast<double>(next_checkpoint) * dt_restart) : t_end;
+    tc.cfl = cfl_at(L.t);
+    double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
+    if (o.next_probe < o.probe_times.size()) {
+      const double t_probe = o.probe_times[o.next_probe].first;
+      if (L.t + dt > t_probe && t_probe > L.t) dt = t_probe - L.t;  // land on the probe time
     }
-    for (Index e = 0; e < mesh_.num_elements(); ++e) {
-      rho[e] = s.elements().mass[e] / s.elements().cur.volume[e];
-      p[e] = s.pressure(e);
+    const bool sampling = static_cast<double>(next_sample) * dt_hist <= (L.t + dt) * (1 + 1e-12);
+    if (sampling) element_densities(s, rho_before_);
+    if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(L.t + 0.5 * dt);
+    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, 0.0)) fail_step(o, progress);
+    L.ke_loss += s.last_remap().kinetic_loss;
+    if (flow_.consistency) advance_consistency(dt);
+    L.t += dt;
+    L.dt_prev = dt;
+    ++L.step;
+    o.summary.dt_min = std::min(o.summary.dt_min, dt);
+    o.summary.dt_max = std::max(o.summary.dt_max, dt);
+    if (sampling) {
+      // Relative density change per unit time, in units of the flow-through rate.
+      const double residual = density_residual(s, rho_before_, dt) / residual_rate_;
+      while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) {
+        const SteadySample now = sample_history(o, L.t, L.step, dt, residual);
+        ++next_sample;
+        if (flow_.steady_tolerance > 0 && !converged && is_steady(now)) {
+          converged = true;
+          converged_at = L.t;
+        }
+      }
     }
-    compute_flow_fields(s, omega, derived);
-    write_vtu(out / "fields" / (name + ".vtu"), mesh_, c.x, c.y, c.z,
-              {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
-               {"velocity_absolute", 3, &derived.velocity_absolute, true},
-               {"mach_relative", 1, &derived.mach_relative, false},
-               {"mach_absolute", 1, &derived.mach_absolute, false},
-               {"temperature", 1, &derived.temperature, false}});
-  };
-  auto write_run_json = [&](const std::string& status, const std::string& error) {
-    write_run_record(out, run_json, {status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps});
-  };
+    probe_lines(o, L.t);
+    progress.report("flow", L.t, t_end, L.step, dt);
+    while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) {
+      ++next_checkpoint;
+      if (L.t < t_end && !converged) save_restart(o.dir / "restart.bin");
+    }
+    if (converged) break;
+  }
+  return finish_outputs(o, progress, converged, converged_at);
+}
+
+FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out) const {
+  fs::create_directories(out / "fields");
+  RunOutputs o;
+  o.dir = out;
+  o.summary.dt_min = INFINITY;
+  o.first_step = loop_.step;
+  o.run_json = run_record_header(provenance_, mesh_);
+  o.run_json["kind"] = "flow";
   const bool restarted = !restart_from_.empty();
   if (restarted)
-    run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
-                           {"from_case_sha256", restart_from_sha_}};
+    o.run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
+                             {"from_case_sha256", restart_from_sha_}};
   write_vtu(out / "mesh.vtu", mesh_, mesh_.x, mesh_.y, mesh_.z, {});
-  const fs::path history_path = out / "history.csv";
-  const std::string history_tmp = temp_path(history_path).string();
-  std::ofstream hist(history_tmp);
+  o.history_path = out / "history.csv";
+  o.history_tmp = temp_path(o.history_path).string();
+  o.history.open(o.history_tmp);
+  std::ofstream& hist = o.history;
   hist << "# tamale history v1 (flow)\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# energy_total = internal + kinetic at t^{n+1/2} (compatible update)\n";
   if (restarted)
@@ -286,186 +321,184 @@ RunSummary FlowStudy::run(const fs::path& out) {
   // Columns are appended at the end only, so older readers keep working.
   hist << "t,step,dt,mass,energy_internal,energy_kinetic,energy_total,ke_loss_remap,mdot_in,mdot_out,pt_in,pt_out,pt_ratio,"
           "p_exit,residual,mdot_mismatch,tt_in,tt_out,efficiency\n";
-  LoopState& L = loop_;
-  double last_residual = 0;
-  // The history's flow columns of this run, for run.json's time_average (a passage flow can keep a small limit cycle;
-  // its mean over whole periods is the steady state the paper reports).
-  constexpr std::array<const char*, 7> kAveraged{"mdot_in", "mdot_out", "pt_in", "pt_out", "pt_ratio", "p_exit",
-                                                 "efficiency"};
-  std::vector<std::array<double, 1 + kAveraged.size()>> averaged;
-  auto sample = [&](double t, std::int64_t step, double dt, double residual) {
-    FaceFlow in, outf;
-    if (bc.inflow.active()) in = face_flow(s, bc.inflow.faces, omega);
-    if (bc.outflow.active()) outf = face_flow(s, bc.outflow.faces, omega);
-    const double mdot_in = -in.mdot * sector;  // outward normal: inflow is negative
-    const double mdot_out = outf.mdot * sector;
-    const double ie = s.gas_internal_energy(), ke = s.kinetic_energy();
-    const double pt_ratio = in.pt > 0 ? outf.pt / in.pt : 0.0;
-    const double mismatch = mdot_in != 0.0 ? std::fabs(mdot_in - mdot_out) / std::fabs(mdot_in) : 0.0;
-    // Isentropic efficiency (pt_ratio^((γ−1)/γ) − 1)/(tt_ratio − 1); 0 where no work is done (|tt_ratio − 1| < 1e-6).
-    const double tt_ratio = in.tt > 0 ? outf.tt / in.tt : 1.0;
-    const double efficiency = std::fabs(tt_ratio - 1.0) > 1e-6 && pt_ratio > 0
-                                  ? (std::pow(pt_ratio, (gamma - 1.0) / gamma) - 1.0) / (tt_ratio - 1.0)
-                                  : 0.0;
-    hist << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
-         << num(ke) << ',' << num(ie + ke) << ',' << num(L.ke_loss) << ',' << num(mdot_in) << ',' << num(mdot_out) << ','
-         << num(in.pt) << ',' << num(outf.pt) << ',' << num(pt_ratio) << ',' << num(bc.outflow.pressure) << ','
-         << num(residual) << ',' << num(mismatch) << ',' << num(in.tt) << ',' << num(outf.tt) << ',' << num(efficiency)
-         << '\n';
-    last_residual = residual;
-    averaged.push_back({t, mdot_in, mdot_out, in.pt, outf.pt, pt_ratio, bc.outflow.pressure, efficiency});
-    return SteadySample{t, residual, mismatch, pt_ratio};
-  };
-  // Steady when, over the last window, every sample had residual and relative pt_ratio spread below the tolerance
-  // and mass flows matching within 0.5 %; the window must be covered (its oldest sample at or before t − window).
-  const double tol = flow_.steady_tolerance, window = flow_.steady_window_s;
-  auto steady = [&](const SteadySample& now) {
-    window_.push_back(now);
-    while (window_.size() > 1 && window_[1].t <= now.t - window * (1 - 1e-12)) window_.erase(window_.begin());
-    if (!(window_.front().t <= now.t - window * (1 - 1e-12))) return false;
-    double lo = INFINITY, hi = -INFINITY;
-    for (const SteadySample& w : window_) {
-      if (!(w.residual < tol) || !(w.mdot_mismatch < 0.005)) return false;
-      lo = std::min(lo, w.pt_ratio);
-      hi = std::max(hi, w.pt_ratio);
-    }
-    return hi - lo < tol * std::fabs(now.pt_ratio);
-  };
   // Line probes: every requested time (the end time when none) lands on a step boundary via the step controller.
-  std::vector<std::pair<double, int>> probe_times;
   for (std::size_t i = 0; i < flow_.lines.size(); ++i) {
-    if (flow_.lines[i].times.empty()) probe_times.emplace_back(study_.time.end_s, static_cast<int>(i));
-    for (double t : flow_.lines[i].times) probe_times.emplace_back(t, static_cast<int>(i));
+    if (flow_.lines[i].times.empty()) o.probe_times.emplace_back(study_.time.end_s, static_cast<int>(i));
+    for (double t : flow_.lines[i].times) o.probe_times.emplace_back(t, static_cast<int>(i));
   }
-  std::sort(probe_times.begin(), probe_times.end());
-  std::ostringstream lines;
-  lines << line_csv_header() << '\n';
-  std::size_t next_probe = 0;
-  auto probe = [&](double t) {
-    while (next_probe < probe_times.size() && probe_times[next_probe].first <= t * (1 + 1e-12)) {
-      for (const LineSample& q : sample_line(s, flow_.lines[probe_times[next_probe].second]))
-        lines << probe_times[next_probe].second << ',' << num(t) << ',' << num(q.x) << ',' << num(q.y) << ',' << num(q.z)
-              << ',' << num(q.s) << ',' << num(q.rho) << ',' << num(q.p) << ',' << num(q.e) << ',' << num(q.ux) << ','
-              << num(q.uy) << ',' << num(q.uz) << '\n';
-      ++next_probe;
-    }
-  };
-  const double t_end = study_.time.end_s, dt_hist = study_.output.history_interval_s;
-  const double dt_restart = flow_.restart_interval_s;
-  // Sampling, probe and checkpoint counters follow from the time alone (the same rule as in the loop), so a continued
-  // run picks them up where the run that wrote restart.bin left them.
-  std::int64_t next_sample = 1, next_checkpoint = 1;
-  while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) ++next_sample;
-  while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) ++next_checkpoint;
-  if (restarted) {
-    while (next_probe < probe_times.size() && probe_times[next_probe].first <= L.t * (1 + 1e-12)) ++next_probe;
-  } else {
-    sample(0.0, 0, 0.0, 0.0);
-    probe(0.0);
+  std::sort(o.probe_times.begin(), o.probe_times.end());
+  o.lines << line_csv_header() << '\n';
+  return o;
+}
+
+// Start-up ramp of the CFL factor (time.cfl_start → time.cfl over time.cfl_ramp_s): a function of t alone, so a
+// continued run takes the same steps.
+double FlowStudy::cfl_at(double t) const {
+  const double ramp = flow_.cfl_ramp_s, cfl = study_.time.cfl;
+  return ramp > 0 && t < ramp ? flow_.cfl_start + (cfl - flow_.cfl_start) * (t / ramp) : cfl;
+}
+
+void FlowStudy::write_fields(RunOutputs& o, const std::string& name) const {
+  const LagrangeSolver& s = *solver_;
+  const auto& c = s.nodes().cur;
+  std::vector<double> vel(3 * mesh_.num_nodes()), rho(mesh_.num_elements()), p(mesh_.num_elements());
+  for (Index i = 0; i < mesh_.num_nodes(); ++i) {
+    vel[3 * i] = c.vx[i];
+    vel[3 * i + 1] = c.vy[i];
+    vel[3 * i + 2] = c.vz[i];
   }
-  char name[32];
-  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(L.step));
-  write_fields(name);
-  progress.start_phase(L.t);
-  const std::int64_t first_step = L.step;
-  bool converged = false;
-  double converged_at = 0;
-  while (L.t < t_end) {
-    // The step lands on the end time and on every checkpoint time alike (the two-equal-steps rule of the
-    // controller), so an uninterrupted run passes through the checkpoint as the run that stopped there did.
-    const double target = dt_restart > 0 ? std::min(t_end, static_cast<double>(next_checkpoint) * dt_restart) : t_end;
-    tc.cfl = cfl_at(L.t);
-    double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
-    if (next_probe < probe_times.size() && L.t + dt > probe_times[next_probe].first && probe_times[next_probe].first > L.t)
-      dt = probe_times[next_probe].first - L.t;  // land on the probe time
-    const bool sampling = static_cast<double>(next_sample) * dt_hist <= (L.t + dt) * (1 + 1e-12);
-    if (sampling) element_densities(s, rho_before_);
-    if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(L.t + 0.5 * dt);
-    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, 0.0)) {
-      hist.close();
-      write_fields("last_good");
-      if (fs::exists(history_tmp)) fs::rename(history_tmp, out / "history.failed.csv");
-      std::ostringstream msg;
-      msg << "flow step " << L.step << ", t = " << L.t << " s: element " << s.failed_element()
-          << " inverted, emptied or non-finite (last good state in " << (out / "fields/last_good.vtu").string() << ")";
-      summary.steps = L.step - first_step;
-      write_run_json("failed", msg.str());
-      throw SimulationError(msg.str());
-    }
-    L.ke_loss += s.last_remap().kinetic_loss;
-    if (flow_.consistency) advance_consistency(dt);
-    L.t += dt;
-    L.dt_prev = dt;
-    ++L.step;
-    summary.dt_min = std::min(summary.dt_min, dt);
-    summary.dt_max = std::max(summary.dt_max, dt);
-    if (sampling) {
-      // Relative density change per unit time, in units of the flow-through rate.
-      const double residual = density_residual(s, rho_before_, dt) / residual_rate_;
-      while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) {
-        const SteadySample now = sample(L.t, L.step, dt, residual);
-        ++next_sample;
-        if (tol > 0 && !converged && steady(now)) {
-          converged = true;
-          converged_at = L.t;
-        }
-      }
-    }
-    probe(L.t);
-    progress.report("flow", L.t, t_end, L.step, dt);
-    while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) {
-      ++next_checkpoint;
-      if (L.t < t_end && !converged) save_restart(out / "restart.bin");
-    }
-    if (converged) break;
+  for (Index e = 0; e < mesh_.num_elements(); ++e) {
+    rho[e] = s.elements().mass[e] / s.elements().cur.volume[e];
+    p[e] = s.pressure(e);
   }
-  hist.close();
-  commit_file(history_path);
-  write_text_file(out / "line.csv", lines.str());
-  write_fields("final");
-  save_restart(out / "restart.bin");
-  if (passage) write_text_file(out / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(s), L.t));
-  summary.steps = L.step - first_step;
+  FlowFields& derived = o.derived;
+  compute_flow_fields(s, study_.rotor.omega(), derived);
+  write_vtu(o.dir / "fields" / (name + ".vtu"), mesh_, c.x, c.y, c.z,
+            {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
+             {"velocity_absolute", 3, &derived.velocity_absolute, true},
+             {"mach_relative", 1, &derived.mach_relative, false},
+             {"mach_absolute", 1, &derived.mach_absolute, false},
+             {"temperature", 1, &derived.temperature, false}});
+}
+
+void FlowStudy::write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
+                               const std::string& error) const {
+  const RunSummary& sum = o.summary;
+  write_run_record(o.dir, o.run_json, {status, error, progress.elapsed(), sum.dt_min, sum.dt_max, sum.steps});
+}
+
+FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::int64_t step, double dt,
+                                                  double residual) const {
+  const LagrangeSolver& s = *solver_;
+  const FlowBoundaries& bc = s.boundaries();
+  const double omega = study_.rotor.omega();
+  const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
+  const double gamma = flow_.gamma;
+  FaceFlow in, outf;
+  if (bc.inflow.active()) in = face_flow(s, bc.inflow.faces, omega);
+  if (bc.outflow.active()) outf = face_flow(s, bc.outflow.faces, omega);
+  const double mdot_in = -in.mdot * sector;  // outward normal: inflow is negative
+  const double mdot_out = outf.mdot * sector;
+  const double ie = s.gas_internal_energy(), ke = s.kinetic_energy();
+  const double pt_ratio = in.pt > 0 ? outf.pt / in.pt : 0.0;
+  const double mismatch = mdot_in != 0.0 ? std::fabs(mdot_in - mdot_out) / std::fabs(mdot_in) : 0.0;
+  // Isentropic efficiency (pt_ratio^((γ−1)/γ) − 1)/(tt_ratio − 1); 0 where no work is done (|tt_ratio − 1| < 1e-6).
+  const double tt_ratio = in.tt > 0 ? outf.tt / in.tt : 1.0;
+  const double efficiency = std::fabs(tt_ratio - 1.0) > 1e-6 && pt_ratio > 0
+                                ? (std::pow(pt_ratio, (gamma - 1.0) / gamma) - 1.0) / (tt_ratio - 1.0)
+                                : 0.0;
+  o.history << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
+            << num(ke) << ',' << num(ie + ke) << ',' << num(loop_.ke_loss) << ',' << num(mdot_in) << ','
+            << num(mdot_out) << ',' << num(in.pt) << ',' << num(outf.pt) << ',' << num(pt_ratio) << ','
+            << num(bc.outflow.pressure) << ',' << num(residual) << ',' << num(mismatch) << ',' << num(in.tt) << ','
+            << num(outf.tt) << ',' << num(efficiency) << '\n';
+  o.last_residual = residual;
+  o.averaged.push_back({t, mdot_in, mdot_out, in.pt, outf.pt, pt_ratio, bc.outflow.pressure, efficiency});
+  return SteadySample{t, residual, mismatch, pt_ratio};
+}
+
+// Steady when, over the last window, every sample had residual and relative pt_ratio spread below the tolerance
+// and mass flows matching within 0.5 %; the window must be covered (its oldest sample at or before t − window).
+bool FlowStudy::is_steady(const SteadySample& now) {
+  const double tol = flow_.steady_tolerance, window = flow_.steady_window_s;
+  window_.push_back(now);
+  while (window_.size() > 1 && window_[1].t <= now.t - window * (1 - 1e-12)) window_.erase(window_.begin());
+  if (!(window_.front().t <= now.t - window * (1 - 1e-12))) return false;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const SteadySample& w : window_) {
+    if (!(w.residual < tol) || !(w.mdot_mismatch < 0.005)) return false;
+    lo = std::min(lo, w.pt_ratio);
+    hi = std::max(hi, w.pt_ratio);
+  }
+  return hi - lo < tol * std::fabs(now.pt_ratio);
+}
+
+void FlowStudy::probe_lines(RunOutputs& o, double t) const {
+  while (o.next_probe < o.probe_times.size() && o.probe_times[o.next_probe].first <= t * (1 + 1e-12)) {
+    const int line = o.probe_times[o.next_probe].second;
+    for (const LineSample& q : sample_line(*solver_, flow_.lines[line]))
+      o.lines << line << ',' << num(t) << ',' << num(q.x) << ',' << num(q.y) << ',' << num(q.z) << ',' << num(q.s)
+              << ',' << num(q.rho) << ',' << num(q.p) << ',' << num(q.e) << ',' << num(q.ux) << ',' << num(q.uy)
+              << ',' << num(q.uz) << '\n';
+    ++o.next_probe;
+  }
+}
+
+void FlowStudy::fail_step(RunOutputs& o, const Progress& progress) const {
+  o.history.close();
+  write_fields(o, "last_good");
+  if (fs::exists(o.history_tmp)) fs::rename(o.history_tmp, o.dir / "history.failed.csv");
+  std::ostringstream msg;
+  msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: element " << solver_->failed_element()
+      << " inverted, emptied or non-finite (last good state in " << (o.dir / "fields/last_good.vtu").string() << ")";
+  o.summary.steps = loop_.step - o.first_step;
+  write_run_json(o, progress, "failed", msg.str());
+  throw SimulationError(msg.str());
+}
+
+RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bool converged,
+                                     double converged_at) const {
+  const LoopState& L = loop_;
+  o.history.close();
+  commit_file(o.history_path);
+  write_text_file(o.dir / "line.csv", o.lines.str());
+  write_fields(o, "final");
+  save_restart(o.dir / "restart.bin");
+  if (flow_.mesh_kind == "passage")
+    write_text_file(o.dir / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(*solver_), L.t));
+  RunSummary& summary = o.summary;
+  summary.steps = L.step - o.first_step;
   summary.wall_s = progress.elapsed();
+  nlohmann::json& run_json = o.run_json;
   run_json["t_end_s"] = L.t;
   run_json["ke_loss_remap_J"] = L.ke_loss;
   run_json["converged"] = converged;
   if (converged) run_json["converged_at_s"] = converged_at;
-  run_json["residual_final"] = last_residual;
-  run_json["steady"] = {{"tolerance", tol}, {"window_s", window}, {"residual_rate_per_s", residual_rate_}};
-  {  // mean, min and max over the last output.average_window_s of this run's samples (serial, fixed order)
-    std::size_t first = averaged.size();
-    while (first > 0 && averaged[first - 1][0] >= L.t - flow_.average_window_s * (1 + 1e-12)) --first;
-    nlohmann::json avg = {{"from_s", first < averaged.size() ? averaged[first][0] : L.t},
-                          {"to_s", L.t},
-                          {"samples", averaged.size() - first}};
-    for (std::size_t k = 0; k < kAveraged.size() && first < averaged.size(); ++k) {
-      double sum = 0, lo = INFINITY, hi = -INFINITY;
-      for (std::size_t i = first; i < averaged.size(); ++i) {
-        sum += averaged[i][k + 1];
-        lo = std::min(lo, averaged[i][k + 1]);
-        hi = std::max(hi, averaged[i][k + 1]);
-      }
-      avg[kAveraged[k]] = {{"mean", sum / static_cast<double>(averaged.size() - first)}, {"min", lo}, {"max", hi}};
-    }
-    run_json["time_average"] = avg;
-  }
-  if (flow_.consistency) {
-    const ConsistencyState c = inflow_state();
-    run_json["consistency"] = {{"exit_pressure_Pa", bc.outflow.pressure},
-                               {"exit_pressure_initial_Pa", flow_.outflow_pressure},
-                               {"inflow_pressure_specified_Pa", bc.inflow.pressure},
-                               {"inflow_density_specified", bc.inflow.density},
-                               {"inflow_energy_specified", bc.inflow.energy},
-                               {"inflow_elements_density_mean", c.density},
-                               {"inflow_elements_energy_mean", c.energy},
-                               {"inflow_elements_pressure_mean_Pa", c.pressure},
-                               {"time_constant_s", flow_.consistency_time_s}};
-  }
+  run_json["residual_final"] = o.last_residual;
+  run_json["steady"] = {{"tolerance", flow_.steady_tolerance},
+                        {"window_s", flow_.steady_window_s},
+                        {"residual_rate_per_s", residual_rate_}};
+  run_json["time_average"] = time_average_json(o);
+  if (flow_.consistency) run_json["consistency"] = consistency_json();
   run_json["ns_per_element_step"] =
       summary.steps > 0 ? 1e9 * summary.wall_s / (static_cast<double>(summary.steps) * mesh_.num_elements()) : 0.0;
-  write_run_json("ok", "");
+  write_run_json(o, progress, "ok", "");
   return summary;
+}
+
+// Mean, min and max over the last output.average_window_s of this run's samples (serial, fixed order).
+nlohmann::json FlowStudy::time_average_json(const RunOutputs& o) const {
+  const auto& averaged = o.averaged;
+  const double t = loop_.t;
+  std::size_t first = averaged.size();
+  while (first > 0 && averaged[first - 1][0] >= t - flow_.average_window_s * (1 + 1e-12)) --first;
+  nlohmann::json avg = {{"from_s", first < averaged.size() ? averaged[first][0] : t},
+                        {"to_s", t},
+                        {"samples", averaged.size() - first}};
+  for (std::size_t k = 0; k < kAveraged.size() && first < averaged.size(); ++k) {
+    double sum = 0, lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = first; i < averaged.size(); ++i) {
+      sum += averaged[i][k + 1];
+      lo = std::min(lo, averaged[i][k + 1]);
+      hi = std::max(hi, averaged[i][k + 1]);
+    }
+    avg[kAveraged[k]] = {{"mean", sum / static_cast<double>(averaged.size() - first)}, {"min", lo}, {"max", hi}};
+  }
+  return avg;
+}
+
+nlohmann::json FlowStudy::consistency_json() const {
+  const FlowBoundaries& bc = solver_->boundaries();
+  const ConsistencyState c = inflow_state();
+  return {{"exit_pressure_Pa", bc.outflow.pressure},
+          {"exit_pressure_initial_Pa", flow_.outflow_pressure},
+          {"inflow_pressure_specified_Pa", bc.inflow.pressure},
+          {"inflow_density_specified", bc.inflow.density},
+          {"inflow_energy_specified", bc.inflow.energy},
+          {"inflow_elements_density_mean", c.density},
+          {"inflow_elements_energy_mean", c.energy},
+          {"inflow_elements_pressure_mean_Pa", c.pressure},
+          {"time_constant_s", flow_.consistency_time_s}};
 }
 
 // restart.bin: the loop state and the steadiness window, then the solver's state (docs/run-directory.md).

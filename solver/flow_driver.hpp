@@ -5,10 +5,18 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "solver/core/log.hpp"
 #include "solver/driver.hpp"
 #include "solver/io/flow_config.hpp"
+#include "solver/io/flow_outputs.hpp"
 
 namespace tamale {
 
@@ -48,12 +56,59 @@ class FlowStudy {
   struct SteadySample {
     double t, residual, mdot_mismatch, pt_ratio;
   };
+  /// The history's flow columns of this run, for run.json's time_average (a passage flow can keep a small limit cycle;
+  /// its mean over whole periods is the steady state the paper reports).
+  static constexpr std::array<const char*, 7> kAveraged{"mdot_in", "mdot_out", "pt_in", "pt_out", "pt_ratio", "p_exit",
+                                                        "efficiency"};
+  /// What one run() writes as it goes, and the record it ends with.
+  struct RunOutputs {
+    std::filesystem::path dir;           ///< the run directory
+    std::filesystem::path history_path;  ///< DIR/history.csv, written to history_tmp and renamed when the run ends
+    std::string history_tmp;
+    std::ofstream history;
+    std::vector<std::pair<double, int>> probe_times;  ///< line probes: (time [s], index in flow.lines), by time
+    std::size_t next_probe = 0;                       ///< the first of probe_times not yet taken
+    std::ostringstream lines;                         ///< line.csv so far
+    std::vector<std::array<double, 1 + kAveraged.size()>> averaged;  ///< t [s] and kAveraged of each history row
+    double last_residual = 0;                                         ///< residual of the last history row
+    FlowFields derived;                                               ///< buffers of write_fields
+    nlohmann::json run_json;                                          ///< run.json so far
+    RunSummary summary;
+    std::int64_t first_step = 0;  ///< loop_.step when this run started
+  };
   LoopState loop_;
   std::vector<SteadySample> window_;
   std::filesystem::path restart_from_;  ///< the file this run continued from (empty: from the initial state)
   std::string restart_from_sha_;        ///< case SHA-256 of the run that wrote it
   double residual_rate_ = 1.0;          ///< flow-through rate (|u|₀ + c₀)/L normalising the residual [1/s]
   std::vector<double> rho_before_;      ///< element densities before a sampled step [kg/m³]
+  /// Creates `out` and writes what is known before the first step: run.json's header, mesh.vtu, history.csv's header
+  /// lines (the file stays open); sorts the line-probe times.
+  RunOutputs open_outputs(const std::filesystem::path& out) const;
+  /// The CFL factor at time t [s] (time.cfl_start → time.cfl over time.cfl_ramp_s).
+  double cfl_at(double t) const;
+  /// DIR/fields/NAME.vtu: velocity, density, pressure and the derived flow fields at the solver's current level.
+  void write_fields(RunOutputs& o, const std::string& name) const;
+  /// DIR/run.json with the given status ("ok", "failed") and error text.
+  void write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
+                      const std::string& error) const;
+  /// One history.csv row at the solver's current level (also kept for time_average); returns its steadiness measures.
+  SteadySample sample_history(RunOutputs& o, double t, std::int64_t step, double dt, double residual) const;
+  /// Adds `now` to the steadiness window (window_), drops samples older than time.steady_window_s, and tells whether
+  /// the flow is steady over the window.
+  bool is_steady(const SteadySample& now);
+  /// Takes the line probes due at or before t [s] into line.csv.
+  void probe_lines(RunOutputs& o, double t) const;
+  /// The failure path of a step the solver refused: fields/last_good.vtu, history.failed.csv, run.json with status
+  /// "failed"; throws SimulationError naming the element and step.
+  [[noreturn]] void fail_step(RunOutputs& o, const Progress& progress) const;
+  /// The end of a run: history.csv, line.csv, fields/final.vtu, restart.bin, surface_pressure.csv of a passage and
+  /// run.json with status "ok"; returns the summary.
+  RunSummary finish_outputs(RunOutputs& o, const Progress& progress, bool converged, double converged_at) const;
+  /// run.json's time_average: mean, min and max of kAveraged over the last output.average_window_s of this run.
+  nlohmann::json time_average_json(const RunOutputs& o) const;
+  /// run.json's consistency block: the exit pressure the loop reached and the inflow state it matched.
+  nlohmann::json consistency_json() const;
   void save_restart(const std::filesystem::path& file) const;
   void load_restart(const std::filesystem::path& file);
   void apply_inflow_perturbation(double t);
