@@ -415,13 +415,16 @@ bool FlowStudy::is_steady(const SteadySample& now) {
 
 void FlowStudy::probe_lines(RunOutputs& o, double t) const {
   while (o.next_probe < o.probe_times.size() && o.probe_times[o.next_probe].first <= t * (1 + 1e-12)) {
-    const int line = o.probe_times[o.next_probe].second;
-    for (const LineSample& q : sample_line(*solver_, flow_.lines[line]))
-      o.lines << line << ',' << num(t) << ',' << num(q.x) << ',' << num(q.y) << ',' << num(q.z) << ',' << num(q.s)
-              << ',' << num(q.rho) << ',' << num(q.p) << ',' << num(q.e) << ',' << num(q.ux) << ',' << num(q.uy)
-              << ',' << num(q.uz) << '\n';
+    write_line_snapshot(o, o.probe_times[o.next_probe].second, t);
     ++o.next_probe;
   }
+}
+
+void FlowStudy::write_line_snapshot(RunOutputs& o, int line, double t) const {
+  for (const LineSample& q : sample_line(*solver_, flow_.lines[line]))
+    o.lines << line << ',' << num(t) << ',' << num(q.x) << ',' << num(q.y) << ',' << num(q.z) << ',' << num(q.s) << ','
+            << num(q.rho) << ',' << num(q.p) << ',' << num(q.e) << ',' << num(q.ux) << ',' << num(q.uy) << ','
+            << num(q.uz) << '\n';
 }
 
 void FlowStudy::fail_step(RunOutputs& o, const Progress& progress) const {
@@ -441,6 +444,13 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
   const LoopState& L = loop_;
   o.history.close();
   commit_file(o.history_path);
+  // A run stopped early by the steadiness criterion never reaches time.end_s: the lines without `times` (scheduled at
+  // the end) take their snapshot of the final, converged state instead; explicit later times are not sampled.
+  if (converged)
+    for (; o.next_probe < o.probe_times.size(); ++o.next_probe) {
+      const int line = o.probe_times[o.next_probe].second;
+      if (flow_.lines[line].times.empty()) write_line_snapshot(o, line, L.t);
+    }
   write_text_file(o.dir / "line.csv", o.lines.str());
   write_fields(o, "final");
   save_restart(o.dir / "restart.bin");

@@ -99,6 +99,8 @@ class FlowStudy {
   bool is_steady(const SteadySample& now);
   /// Takes the line probes due at or before t [s] into line.csv.
   void probe_lines(RunOutputs& o, double t) const;
+  /// One line.csv snapshot of output.line[line] at the solver's current state, labelled with time t [s].
+  void write_line_snapshot(RunOutputs& o, int line, double t) const;
   /// The failure path of a step the solver refused: fields/last_good.vtu, history.failed.csv, run.json with status
   /// "failed"; throws SimulationError naming the element and step.
   [[noreturn]] void fail_step(RunOutputs& o, const Progress& progress) const;

@@ -70,3 +70,46 @@ TEST(FlowAnnulus, HistoryCarriesWholeAnnulusMassFlowAndAbsoluteTotalPressure) {
 }
 
 }  // namespace
+
+namespace {
+
+// A run that stops early on time.steady_tolerance still writes the end-of-run snapshot of a line without `times`
+// (it is scheduled at time.end_s, which the run never reaches): uniform flow through a duct is steady from the start,
+// so the run stops after one window and line.csv holds that line's snapshot at the converged time.
+TEST(FlowSteadyStop, LinesWithoutTimesAreSampledAtTheConvergedState) {
+  const std::string dir = "/tmp/tamale_steady_line_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  {
+    std::ofstream c(dir + "/case.toml");
+    c << "title = \"uniform duct\"\n[case]\nkind = \"flow\"\n[rotor]\nrpm = 0\n[impulse]\nmode = \"none\"\n"
+         "[fluid.mesh]\nnx = 20\nlx = 0.2\nly = 0.01\nlz = 0.01\n"
+         "[initial]\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
+         "[boundary.slip]\nymin = true\nymax = true\nzmin = true\nzmax = true\n"
+         "[boundary.inflow]\nfaces = \"xmin\"\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
+         "[boundary.outflow]\nfaces = \"xmax\"\npressure = 101325\n"
+         "[time]\nend_s = 1e-2\ncfl = 0.9\nsteady_tolerance = 1e-6\nsteady_window_s = 1e-4\n"
+         "[output]\nhistory_interval_s = 1e-5\n"
+         "[[output.line]]\nstart = [0.005, 0.005, 0.005]\nend = [0.195, 0.005, 0.005]\ncount = 20\n";
+  }
+  const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale run " + dir + "/case.toml -o " + dir +
+                          "/r -q --threads 1 > " + dir + "/log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(dir + "/r/run.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_TRUE(j.at("converged").get<bool>());
+  const double t_stop = j.at("t_end_s").get<double>();
+  EXPECT_LT(t_stop, 1e-3) << "stopped long before end_s";
+  std::ifstream lines(dir + "/r/line.csv");
+  std::string row, header;
+  std::getline(lines, header);
+  int rows = 0;
+  while (std::getline(lines, row)) {
+    ++rows;
+    const std::size_t a = row.find(','), b = row.find(',', a + 1);
+    EXPECT_NEAR(std::stod(row.substr(a + 1, b - a - 1)), t_stop, 1e-9 * t_stop) << row;
+  }
+  EXPECT_EQ(rows, 20) << "one snapshot of the 20-point line at the converged time";
+  std::system(("rm -rf " + dir).c_str());
+}
+
+}  // namespace
