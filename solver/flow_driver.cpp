@@ -244,9 +244,12 @@ RunSummary FlowStudy::run(const fs::path& out) {
     sample_history(o, 0.0, 0, 0.0, 0.0);
     probe_lines(o, 0.0);
   }
-  char name[32];
-  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(L.step));
-  write_fields(o, name);
+  write_step_fields(o);
+  // Periodic field dumps (output.fields_interval_s; 0: the start and the end only), counted from the time alone like
+  // the history samples.
+  const double dt_fields = study_.output.fields_interval_s;
+  std::int64_t next_field = 1;
+  while (dt_fields > 0 && static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) ++next_field;
   progress.start_phase(L.t);
   bool converged = false;
   double converged_at = 0;
@@ -284,6 +287,10 @@ RunSummary FlowStudy::run(const fs::path& out) {
       }
     }
     probe_lines(o, L.t);
+    if (dt_fields > 0 && static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) {
+      write_step_fields(o);
+      while (static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) ++next_field;
+    }
     progress.report("flow", L.t, t_end, L.step, dt);
     while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) {
       ++next_checkpoint;
@@ -353,12 +360,19 @@ void FlowStudy::write_fields(RunOutputs& o, const std::string& name) const {
   }
   FlowFields& derived = o.derived;
   compute_flow_fields(s, study_.rotor.omega(), derived);
+  o.dumps.emplace_back(loop_.t, "fields/" + name + ".vtu");
   write_vtu(o.dir / "fields" / (name + ".vtu"), mesh_, c.x, c.y, c.z,
             {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
              {"velocity_absolute", 3, &derived.velocity_absolute, true},
              {"mach_relative", 1, &derived.mach_relative, false},
              {"mach_absolute", 1, &derived.mach_absolute, false},
              {"temperature", 1, &derived.temperature, false}});
+}
+
+void FlowStudy::write_step_fields(RunOutputs& o) const {
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(loop_.step));
+  write_fields(o, name);
 }
 
 void FlowStudy::write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
@@ -430,6 +444,7 @@ void FlowStudy::write_line_snapshot(RunOutputs& o, int line, double t) const {
 void FlowStudy::fail_step(RunOutputs& o, const Progress& progress) const {
   o.history.close();
   write_fields(o, "last_good");
+  write_pvd(o.dir / "fields.pvd", o.dumps);
   if (fs::exists(o.history_tmp)) fs::rename(o.history_tmp, o.dir / "history.failed.csv");
   std::ostringstream msg;
   msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: element " << solver_->failed_element()
@@ -453,6 +468,7 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
     }
   write_text_file(o.dir / "line.csv", o.lines.str());
   write_fields(o, "final");
+  write_pvd(o.dir / "fields.pvd", o.dumps);
   save_restart(o.dir / "restart.bin");
   if (flow_.mesh_kind == "passage")
     write_text_file(o.dir / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(*solver_), L.t));

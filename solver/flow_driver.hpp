@@ -72,6 +72,7 @@ class FlowStudy {
     std::vector<std::array<double, 1 + kAveraged.size()>> averaged;  ///< t [s] and kAveraged of each history row
     double last_residual = 0;                                         ///< residual of the last history row
     FlowFields derived;                                               ///< buffers of write_fields
+    std::vector<std::pair<double, std::string>> dumps;  ///< (t [s], fields/NAME.vtu) of every dump: fields.pvd
     nlohmann::json run_json;                                          ///< run.json so far
     RunSummary summary;
     std::int64_t first_step = 0;  ///< loop_.step when this run started
@@ -87,8 +88,11 @@ class FlowStudy {
   RunOutputs open_outputs(const std::filesystem::path& out) const;
   /// The CFL factor at time t [s] (time.cfl_start → time.cfl over time.cfl_ramp_s).
   double cfl_at(double t) const;
-  /// DIR/fields/NAME.vtu: velocity, density, pressure and the derived flow fields at the solver's current level.
+  /// DIR/fields/NAME.vtu: velocity, density, pressure and the derived flow fields at the solver's current level
+  /// (time loop_.t), listed in DIR/fields.pvd.
   void write_fields(RunOutputs& o, const std::string& name) const;
+  /// write_fields as fields/step_NNNNNN.vtu, NNNNNN = loop_.step.
+  void write_step_fields(RunOutputs& o) const;
   /// DIR/run.json with the given status ("ok", "failed") and error text.
   void write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
                       const std::string& error) const;

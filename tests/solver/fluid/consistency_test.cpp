@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace {
 
@@ -73,27 +74,36 @@ TEST(FlowAnnulus, HistoryCarriesWholeAnnulusMassFlowAndAbsoluteTotalPressure) {
 
 namespace {
 
+// A 20-element duct of uniform 50 m/s air (steady from the start) with a line probe without `times`; returns its
+// scratch directory (case.toml inside).
+std::string write_uniform_duct(const std::string& tag) {
+  const std::string dir = "/tmp/tamale_" + tag + "_" + std::to_string(::getpid());
+  std::system(("mkdir -p " + dir).c_str());
+  std::ofstream c(dir + "/case.toml");
+  c << "title = \"uniform duct\"\n[case]\nkind = \"flow\"\n[rotor]\nrpm = 0\n[impulse]\nmode = \"none\"\n"
+       "[fluid.mesh]\nnx = 20\nlx = 0.2\nly = 0.01\nlz = 0.01\n"
+       "[initial]\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
+       "[boundary.slip]\nymin = true\nymax = true\nzmin = true\nzmax = true\n"
+       "[boundary.inflow]\nfaces = \"xmin\"\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
+       "[boundary.outflow]\nfaces = \"xmax\"\npressure = 101325\n"
+       "[time]\nend_s = 1e-2\ncfl = 0.9\n"
+       "[output]\nhistory_interval_s = 1e-5\n"
+       "[[output.line]]\nstart = [0.005, 0.005, 0.005]\nend = [0.195, 0.005, 0.005]\ncount = 20\n";
+  return dir;
+}
+
+int run_duct(const std::string& dir, const std::string& overrides) {
+  const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale run " + dir + "/case.toml -o " + dir + "/r " +
+                          overrides + " -q --threads 1 > " + dir + "/log 2>&1";
+  return std::system(cmd.c_str());
+}
+
 // A run that stops early on time.steady_tolerance still writes the end-of-run snapshot of a line without `times`
 // (it is scheduled at time.end_s, which the run never reaches): uniform flow through a duct is steady from the start,
 // so the run stops after one window and line.csv holds that line's snapshot at the converged time.
 TEST(FlowSteadyStop, LinesWithoutTimesAreSampledAtTheConvergedState) {
-  const std::string dir = "/tmp/tamale_steady_line_" + std::to_string(::getpid());
-  std::system(("mkdir -p " + dir).c_str());
-  {
-    std::ofstream c(dir + "/case.toml");
-    c << "title = \"uniform duct\"\n[case]\nkind = \"flow\"\n[rotor]\nrpm = 0\n[impulse]\nmode = \"none\"\n"
-         "[fluid.mesh]\nnx = 20\nlx = 0.2\nly = 0.01\nlz = 0.01\n"
-         "[initial]\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
-         "[boundary.slip]\nymin = true\nymax = true\nzmin = true\nzmax = true\n"
-         "[boundary.inflow]\nfaces = \"xmin\"\ndensity = 1.2\npressure = 101325\nvelocity = [50.0, 0.0, 0.0]\n"
-         "[boundary.outflow]\nfaces = \"xmax\"\npressure = 101325\n"
-         "[time]\nend_s = 1e-2\ncfl = 0.9\nsteady_tolerance = 1e-6\nsteady_window_s = 1e-4\n"
-         "[output]\nhistory_interval_s = 1e-5\n"
-         "[[output.line]]\nstart = [0.005, 0.005, 0.005]\nend = [0.195, 0.005, 0.005]\ncount = 20\n";
-  }
-  const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale run " + dir + "/case.toml -o " + dir +
-                          "/r -q --threads 1 > " + dir + "/log 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string dir = write_uniform_duct("steady_line");
+  ASSERT_EQ(run_duct(dir, "--set time.steady_tolerance=1e-6 --set time.steady_window_s=1e-4"), 0);
   std::ifstream in(dir + "/r/run.json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_TRUE(j.at("converged").get<bool>());
@@ -109,6 +119,39 @@ TEST(FlowSteadyStop, LinesWithoutTimesAreSampledAtTheConvergedState) {
     EXPECT_NEAR(std::stod(row.substr(a + 1, b - a - 1)), t_stop, 1e-9 * t_stop) << row;
   }
   EXPECT_EQ(rows, 20) << "one snapshot of the 20-point line at the converged time";
+  std::system(("rm -rf " + dir).c_str());
+}
+
+}  // namespace
+
+namespace {
+
+// output.fields_interval_s in a flow run: a dump at every interval (besides the start and the end), each listed with
+// its time in fields.pvd, in order.
+TEST(FlowFieldDumps, IntervalDumpsAreWrittenAndIndexedInFieldsPvd) {
+  const std::string dir = write_uniform_duct("flow_dumps");
+  ASSERT_EQ(run_duct(dir, "--set time.end_s=1e-4 --set output.fields_interval_s=2.5e-5"), 0);
+  std::ifstream pvd(dir + "/r/fields.pvd");
+  ASSERT_TRUE(pvd.good());
+  std::string line;
+  std::vector<double> times;
+  std::vector<std::string> files;
+  while (std::getline(pvd, line)) {
+    const std::size_t t = line.find("timestep=\""), f = line.find("file=\"");
+    if (t == std::string::npos) continue;
+    times.push_back(std::stod(line.substr(t + 10)));
+    files.push_back(line.substr(f + 6, line.find('"', f + 6) - f - 6));
+  }
+  // The start, 2.5e-5, 5e-5, 7.5e-5 and 1e-4 (the last interval dump lands on the end step), and final.vtu.
+  ASSERT_EQ(times.size(), 6u);
+  EXPECT_EQ(files.front(), "fields/step_000000.vtu");
+  EXPECT_EQ(files.back(), "fields/final.vtu");
+  for (std::size_t k = 1; k < times.size(); ++k) EXPECT_GE(times[k], times[k - 1]);
+  for (std::size_t k = 1; k + 1 < times.size(); ++k) {
+    EXPECT_GE(times[k], 2.5e-5 * static_cast<double>(k) * (1 - 1e-9)) << files[k];
+    EXPECT_LT(times[k], 2.5e-5 * static_cast<double>(k) + 1e-5) << files[k] << ": within one step of its interval";
+    EXPECT_TRUE(std::ifstream(dir + "/r/" + files[k]).good()) << files[k];
+  }
   std::system(("rm -rf " + dir).c_str());
 }
 
