@@ -18,11 +18,11 @@ struct RotorConfig {
 struct BladeConfig {
   // Defaults: the reference blade (cases/transonic-rotor/README.md); read_config takes its defaults from here.
   double hub_radius = 0.112, tip_radius = 0.150;          ///< [m]
-  double chord_hub = 0.024, chord_tip = 0.044;            ///< true chord [m]
-  double stagger_hub_deg = 39, stagger_tip_deg = 60;      ///< chord angle from the axial direction [deg]
-  double camber_hub_deg = 28, camber_tip_deg = 8;         ///< circular-arc camber (turning) angle [deg]
-  double thickness_hub = 0.0021, thickness_tip = 0.00067; ///< maximum thickness [m]
-  double edge_thickness_ratio = 0.7;                      ///< leading/trailing-edge thickness over maximum thickness
+  double chord_hub = 0.034, chord_tip = 0.044;            ///< true chord [m]
+  double stagger_hub_deg = 39, stagger_tip_deg = 55;      ///< chord angle from the axial direction [deg]
+  double camber_hub_deg = 40, camber_tip_deg = 20;        ///< circular-arc camber (turning) angle [deg]
+  double thickness_hub = 0.00162, thickness_tip = 0.00067; ///< maximum thickness [m]
+  double edge_thickness_ratio = 0.35;                     ///< leading/trailing-edge thickness over maximum thickness
   double axial_position = 0;                              ///< z of the mid-chord stacking line [m]
 };
 

@@ -15,7 +15,7 @@ namespace tamale {
 /// the blade interface included (fluid nodes then lie inside the blade's bilinear faces).
 struct PassageSpec {
   int blades = 18;                                   ///< N: pitch 2π/N
-  double upstream = 0.014, downstream = 0.014;       ///< inflow plane below the lowest blade z, outflow above the highest [m]
+  double upstream = 0.012, downstream = 0.012;       ///< inflow plane below the lowest blade z, outflow above the highest [m]
   int upstream_elements = 7, downstream_elements = 7;  ///< axial elements inflow → leading edge, trailing edge → outflow
   int suction_elements = 7, pressure_elements = 7;     ///< pitchwise: periodic_low → suction side, pressure side → periodic_high
   int refine = 1;                                    ///< fluid refinement factor

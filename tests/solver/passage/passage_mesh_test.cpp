@@ -167,8 +167,8 @@ TEST(PassageMesh, BoundariesLieOnTheirSurfaces) {
   EXPECT_NEAR(z_out - z_in, 0.05, 0.004) << "paper: about 5 cm axially";
   const Index blade_nodes = generate_blade(bc, MeshConfig{}).num_nodes();
   const auto [lo, hi] = std::minmax_element(m.z.begin(), m.z.begin() + blade_nodes);
-  EXPECT_NEAR(*lo - z_in, 0.014, 1e-15);
-  EXPECT_NEAR(z_out - *hi, 0.014, 1e-15);
+  EXPECT_NEAR(*lo - z_in, 0.012, 1e-15);
+  EXPECT_NEAR(z_out - *hi, 0.012, 1e-15);
   // The blade-tip ring: fluid nodes on the blade at the tip radius, 2 (nc + nt) of them.
   EXPECT_EQ(m.node_set("air_blade_tip").size(), 2u * (14 + 2));
   // Every boundary face of the air is in exactly one of the boundary face sets.
