@@ -266,6 +266,13 @@ RunSummary FlowStudy::run(const fs::path& out) {
     const bool sampling = static_cast<double>(next_sample) * dt_hist <= (L.t + dt) * (1 + 1e-12);
     if (sampling) element_densities(s, rho_before_);
     if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(L.t + 0.5 * dt);
+    if (L.dt_first <= 0.0) L.dt_first = s.stable_dt();
+    if (flow_.dt_min_ratio > 0.0 && s.stable_dt() < flow_.dt_min_ratio * L.dt_first) {
+      std::ostringstream why;
+      why << "the stable time step " << s.stable_dt() << " s fell below time.dt_min_ratio = " << flow_.dt_min_ratio
+          << " of the first step's " << L.dt_first << " s; element " << s.dt_limiting_element() << " limits it";
+      fail_step(o, progress, why.str());
+    }
     if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, 0.0)) fail_step(o, progress);
     L.ke_loss += s.last_remap().kinetic_loss;
     if (flow_.consistency) advance_consistency(dt);
@@ -441,14 +448,18 @@ void FlowStudy::write_line_snapshot(RunOutputs& o, int line, double t) const {
             << num(q.uz) << '\n';
 }
 
-void FlowStudy::fail_step(RunOutputs& o, const Progress& progress) const {
+void FlowStudy::fail_step(RunOutputs& o, const Progress& progress, const std::string& why) const {
   o.history.close();
   write_fields(o, "last_good");
   write_pvd(o.dir / "fields.pvd", o.dumps);
   if (fs::exists(o.history_tmp)) fs::rename(o.history_tmp, o.dir / "history.failed.csv");
   std::ostringstream msg;
-  msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: element " << solver_->failed_element()
-      << " inverted, emptied or non-finite (last good state in " << (o.dir / "fields/last_good.vtu").string() << ")";
+  msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: ";
+  if (why.empty())
+    msg << "element " << solver_->failed_element() << " inverted, emptied or non-finite";
+  else
+    msg << why;
+  msg << " (last good state in " << (o.dir / "fields/last_good.vtu").string() << ")";
   o.summary.steps = loop_.step - o.first_step;
   write_run_json(o, progress, "failed", msg.str());
   throw SimulationError(msg.str());
@@ -532,6 +543,7 @@ void FlowStudy::save_restart(const fs::path& file) const {
   std::ostringstream payload(std::ios::binary);
   state_io::put(payload, "flow.t", loop_.t);
   state_io::put(payload, "flow.dt_prev", loop_.dt_prev);
+  state_io::put(payload, "flow.dt_first", loop_.dt_first);
   state_io::put(payload, "flow.ke_loss", loop_.ke_loss);
   state_io::put(payload, "flow.step", loop_.step);
   state_io::put(payload, "flow.steady_window", window_);
@@ -547,6 +559,7 @@ void FlowStudy::load_restart(const fs::path& file) {
   try {
     state_io::get(in, "flow.t", loop_.t);
     state_io::get(in, "flow.dt_prev", loop_.dt_prev);
+    state_io::get(in, "flow.dt_first", loop_.dt_first);
     state_io::get(in, "flow.ke_loss", loop_.ke_loss);
     state_io::get(in, "flow.step", loop_.step);
     state_io::get(in, "flow.steady_window", window_, true);

@@ -50,6 +50,7 @@ class FlowStudy {
   /// The time loop's own state; with the solver's it is all restart.bin holds.
   struct LoopState {
     double t = 0, dt_prev = 0, ke_loss = 0;  ///< [s], [s], remap kinetic-energy loss so far [J]
+    double dt_first = 0;  ///< stable time step before the first step of the run (time.dt_min_ratio) [s]
     std::int64_t step = 0;
   };
   /// One history sample of the steadiness measures (the window of time.steady_window_s).
@@ -105,9 +106,9 @@ class FlowStudy {
   void probe_lines(RunOutputs& o, double t) const;
   /// One line.csv snapshot of output.line[line] at the solver's current state, labelled with time t [s].
   void write_line_snapshot(RunOutputs& o, int line, double t) const;
-  /// The failure path of a step the solver refused: fields/last_good.vtu, history.failed.csv, run.json with status
-  /// "failed"; throws SimulationError naming the element and step.
-  [[noreturn]] void fail_step(RunOutputs& o, const Progress& progress) const;
+  /// The failure path of a step the solver refused (or of a collapsed time step: `why` given): fields/last_good.vtu,
+  /// history.failed.csv, run.json with status "failed"; throws SimulationError naming the element and step.
+  [[noreturn]] void fail_step(RunOutputs& o, const Progress& progress, const std::string& why = "") const;
   /// The end of a run: history.csv, line.csv, fields/final.vtu, restart.bin, surface_pressure.csv of a passage and
   /// run.json with status "ok"; returns the summary.
   RunSummary finish_outputs(RunOutputs& o, const Progress& progress, bool converged, double converged_at) const;

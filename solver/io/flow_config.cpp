@@ -147,6 +147,9 @@ FlowConfig read_flow_config(CaseReader& r) {
   c.cfl_ramp_s = r.number("time.cfl_ramp_s", 0.0, 0, inf, "s",
                           "flow: the CFL factor rises linearly from time.cfl_start to time.cfl over this long (0: no ramp)");
   c.cfl_start = r.number("time.cfl_start", 0.5, 1e-6, 10, "", "flow: the CFL factor at t = 0 when time.cfl_ramp_s > 0");
+  c.dt_min_ratio = r.number("time.dt_min_ratio", 0.0, 0, 1, "",
+                            "flow: stop the run as failed, with its last good state, when the stable time step falls "
+                            "below this fraction of the first step's (0: never)");
   c.steady_tolerance = r.number("time.steady_tolerance", 0.0, 0, 1, "",
                                 "flow: stop when, over time.steady_window_s, the history residual stayed below this, "
                                 "mdot_mismatch below 0.5 % and pt_ratio varied by less than this relative (0: off)");

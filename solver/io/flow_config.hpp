@@ -64,6 +64,10 @@ struct FlowConfig {
   /// time.cfl_start, time.cfl_ramp_s: the CFL factor rises linearly from cfl_start to time.cfl over the first
   /// cfl_ramp_s of the run (0: no ramp), for an impulsive start (a supersonic relative inflow meeting the blade).
   double cfl_start = 0.5, cfl_ramp_s = 0;
+  /// time.dt_min_ratio: the run stops as failed (last good state written) when the stable time step falls below this
+  /// fraction of the run's first one (0: never). A flow that blows up without inverting an element (a growing hot
+  /// spot) shows itself so: on the passage the stable step fell tenfold within 0.1 ms before the numbers lost meaning.
+  double dt_min_ratio = 0;
   double steady_window_s = 1e-3;   ///< time.steady_window_s: how long the steadiness must have held [s]
   double average_window_s = 1e-3;  ///< output.average_window_s: run.json time_average over the run's last this long [s]
 };

@@ -16,7 +16,7 @@
 
 namespace tamale {
 
-inline constexpr std::uint32_t kRestartFormatVersion = 1;
+inline constexpr std::uint32_t kRestartFormatVersion = 2;  // 2: flow.dt_first
 
 struct RestartHeader {
   std::int64_t nodes = 0, elements = 0;  ///< mesh the state belongs to

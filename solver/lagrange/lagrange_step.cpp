@@ -282,6 +282,14 @@ bool LagrangeSolver::update_elements(double dt, bool update_state) {
   return reduce_dt_limits();
 }
 
+Index LagrangeSolver::dt_limiting_element() const {
+  const std::vector<double>& lim = elems_.dt_limit;
+  Index best = 0;
+  for (Index e = 1; e < static_cast<Index>(lim.size()); ++e)
+    if (lim[e] >= 0.0 && (lim[best] < 0.0 || lim[e] < lim[best])) best = e;
+  return best;
+}
+
 bool LagrangeSolver::reduce_dt_limits() {
   // Minimum stable Δt, and the lowest-numbered failed element (both independent of the thread count).
   double dtmin = std::numeric_limits<double>::infinity();

@@ -65,6 +65,9 @@ class LagrangeSolver {
   /// Stable Δt at the current level (minimum over elements, before the CFL factor) [s].
   double stable_dt() const { return stable_dt_; }
   Index failed_element() const { return failed_element_; }
+  /// The element whose stable time step is stable_dt() (the lowest-numbered one of equal limits); a serial scan, for
+  /// error messages.
+  Index dt_limiting_element() const;
   const StepWork& last_work() const { return work_; }
 
   /// Sets all velocities to zero (kinetic-energy damping of dynamic relaxation) and recomputes the forces.

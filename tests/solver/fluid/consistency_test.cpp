@@ -156,3 +156,29 @@ TEST(FlowFieldDumps, IntervalDumpsAreWrittenAndIndexedInFieldsPvd) {
 }
 
 }  // namespace
+
+namespace {
+
+// time.dt_min_ratio: Sod's stable step falls to 0.76 of the first one when the discontinuity's shock viscosity
+// switches on, and to about a quarter of it later (measured: steps of 0.22-0.34 of the first stable step at CFL 0.9),
+// so a ratio of 0.9 stops the run at step 1 as failed, naming the limiting element and leaving the last good state,
+// and 0.1 lets it finish.
+TEST(FlowTimeStepFloor, CollapsedTimeStepStopsTheRunWithTheLastGoodState) {
+  const std::string out = "/tmp/tamale_dt_floor_" + std::to_string(::getpid());
+  const std::string sod = std::string(TAMALE_SOURCE_DIR) + "/cases/verification/sod/case.toml";
+  const std::string run = std::string(TAMALE_BIN_DIR) + "/tamale run " + sod + " -q --threads 1 ";
+  ASSERT_NE(std::system((run + "-o " + out + "/a --set time.dt_min_ratio=0.9 > " + out + ".log 2>&1").c_str()), 0);
+  std::ifstream in(out + "/a/run.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("status").get<std::string>(), "failed");
+  const std::string error = j.at("error").get<std::string>();
+  EXPECT_NE(error.find("time.dt_min_ratio = 0.9"), std::string::npos) << error;
+  EXPECT_NE(error.find("limits it"), std::string::npos) << error;
+  EXPECT_TRUE(std::ifstream(out + "/a/fields/last_good.vtu").good());
+  EXPECT_TRUE(std::ifstream(out + "/a/history.failed.csv").good());
+  EXPECT_FALSE(std::ifstream(out + "/a/history.csv").good()) << "no whole-looking history of a failed run";
+  EXPECT_EQ(std::system((run + "-o " + out + "/b --set time.dt_min_ratio=0.1 > /dev/null 2>&1").c_str()), 0);
+  std::system(("rm -rf " + out + " " + out + ".log").c_str());
+}
+
+}  // namespace
