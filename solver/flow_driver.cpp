@@ -224,19 +224,34 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
   }
 }
 
+namespace {
+
+/// Events every `interval` seconds of simulated time (0: none). The k-th is due once t ≥ k·interval, a rule of the time
+/// alone, so a continued run picks the count up where the run that wrote restart.bin left it.
+struct Every {
+  Every(double interval_s, double t_now) : interval(interval_s) { skip_to(t_now); }
+  double time() const { return static_cast<double>(next) * interval; }  ///< of the next event [s]
+  bool due(double t) const { return interval > 0 && time() <= t * (1 + 1e-12); }
+  void skip_to(double t) {
+    while (due(t)) ++next;
+  }
+  double interval;
+  std::int64_t next = 1;
+};
+
+}  // namespace
+
 RunSummary FlowStudy::run(const fs::path& out) {
   Progress progress(quiet_, study_.output.progress_interval_s);
   RunOutputs o = open_outputs(out);
   LagrangeSolver& s = *solver_;
   LoopState& L = loop_;
   TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
-  const double t_end = study_.time.end_s, dt_hist = study_.output.history_interval_s;
-  const double dt_restart = flow_.restart_interval_s;
-  // Sampling, probe and checkpoint counters follow from the time alone (the same rule as in the loop), so a continued
-  // run picks them up where the run that wrote restart.bin left them.
-  std::int64_t next_sample = 1, next_checkpoint = 1;
-  while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) ++next_sample;
-  while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) ++next_checkpoint;
+  const double t_end = study_.time.end_s;
+  // History samples, checkpoints and periodic field dumps (output.fields_interval_s; 0: the start and the end only);
+  // the probes follow the same time rule.
+  Every samples(study_.output.history_interval_s, L.t), checkpoints(flow_.restart_interval_s, L.t),
+      dumps(study_.output.fields_interval_s, L.t);
   if (!restart_from_.empty()) {
     while (o.next_probe < o.probe_times.size() && o.probe_times[o.next_probe].first <= L.t * (1 + 1e-12))
       ++o.next_probe;
@@ -245,25 +260,20 @@ RunSummary FlowStudy::run(const fs::path& out) {
     probe_lines(o, 0.0);
   }
   write_step_fields(o);
-  // Periodic field dumps (output.fields_interval_s; 0: the start and the end only), counted from the time alone like
-  // the history samples.
-  const double dt_fields = study_.output.fields_interval_s;
-  std::int64_t next_field = 1;
-  while (dt_fields > 0 && static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) ++next_field;
   progress.start_phase(L.t);
   bool converged = false;
   double converged_at = 0;
   while (L.t < t_end) {
     // The step lands on the end time and on every checkpoint time alike (the two-equal-steps rule of the
     // controller), so an uninterrupted run passes through the checkpoint as the run that stopped there did.
-    const double target = dt_restart > 0 ? std::min(t_end, static_cast<double>(next_checkpoint) * dt_restart) : t_end;
+    const double target = checkpoints.interval > 0 ? std::min(t_end, checkpoints.time()) : t_end;
     tc.cfl = cfl_at(L.t);
     double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
     if (o.next_probe < o.probe_times.size()) {
       const double t_probe = o.probe_times[o.next_probe].first;
       if (L.t + dt > t_probe && t_probe > L.t) dt = t_probe - L.t;  // land on the probe time
     }
-    const bool sampling = static_cast<double>(next_sample) * dt_hist <= (L.t + dt) * (1 + 1e-12);
+    const bool sampling = samples.due(L.t + dt);
     if (sampling) element_densities(s, rho_before_);
     if (flow_.inflow_perturbation > 0.0) apply_inflow_perturbation(L.t + 0.5 * dt);
     if (L.dt_first <= 0.0) L.dt_first = s.stable_dt();
@@ -284,9 +294,8 @@ RunSummary FlowStudy::run(const fs::path& out) {
     if (sampling) {
       // Relative density change per unit time, in units of the flow-through rate.
       const double residual = density_residual(s, rho_before_, dt) / residual_rate_;
-      while (static_cast<double>(next_sample) * dt_hist <= L.t * (1 + 1e-12)) {
+      for (; samples.due(L.t); ++samples.next) {
         const SteadySample now = sample_history(o, L.t, L.step, dt, residual);
-        ++next_sample;
         if (flow_.steady_tolerance > 0 && !converged && is_steady(now)) {
           converged = true;
           converged_at = L.t;
@@ -294,13 +303,13 @@ RunSummary FlowStudy::run(const fs::path& out) {
       }
     }
     probe_lines(o, L.t);
-    if (dt_fields > 0 && static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) {
+    if (dumps.due(L.t)) {
       write_step_fields(o);
-      while (static_cast<double>(next_field) * dt_fields <= L.t * (1 + 1e-12)) ++next_field;
+      dumps.skip_to(L.t);
     }
     progress.report("flow", L.t, t_end, L.step, dt);
-    while (dt_restart > 0 && static_cast<double>(next_checkpoint) * dt_restart <= L.t * (1 + 1e-12)) {
-      ++next_checkpoint;
+    if (checkpoints.due(L.t)) {
+      checkpoints.skip_to(L.t);
       if (L.t < t_end && !converged) save_restart(o.dir / "restart.bin");
     }
     if (converged) break;
