@@ -33,6 +33,9 @@ FlowConfig read_flow_config(CaseReader& r) {
     ps.suction_elements = static_cast<int>(r.integer("fluid.mesh.suction_elements", ps.suction_elements, 1, 10000, "passage: pitchwise elements periodic_low to suction side"));
     ps.pressure_elements = static_cast<int>(r.integer("fluid.mesh.pressure_elements", ps.pressure_elements, 1, 10000, "passage: pitchwise elements pressure side to periodic_high"));
     ps.refine = static_cast<int>(r.integer("fluid.mesh.refine", 1, 1, 64, "passage: fluid refinement factor (every direction)"));
+    ps.fan_edges = r.boolean("fluid.mesh.fan_edges", false,
+                             "passage: widen the pitchwise spacing of the cells up- and downstream of the blade's edges "
+                             "within a cell or two (false: the smooth cubic blend)");
     c.slip_hub = r.boolean("boundary.slip.hub", true, "passage: slip wall on the hub cylinder");
     c.slip_tip = r.boolean("boundary.slip.tip", true, "passage: slip wall on the tip cylinder");
   }

@@ -152,6 +152,15 @@ HexMesh generate_passage(const BladeConfig& bc, const MeshConfig& mc, const Pass
           SectionPoint q;
           q.z = h00 * a.z + h01 * z_end + (h10 + h11) * len;
           q.theta = h00 * a.theta + h01 * th_end + h10 * len * slope;
+          if (ps.fan_edges) {
+            // The same curve for the line's first node (K = 0), the offsets of the others from it blended with
+            // w = (1 − t)⁴: K = NK stays a pitch away, so the periodic sides stay paired.
+            const SectionPoint& a0 = at(edge, 0);
+            const double th0_end = theta_low[edge] + 0.5 * (z_end - z_line[edge]) * slope;
+            const double th0 = h00 * a0.theta + h01 * th0_end + h10 * len * slope;
+            const double w = std::pow(1 - t, 4);
+            q.theta = th0 + w * (a.theta - a0.theta) + (1 - w) * (th_end - th0_end);
+          }
           at(edge + dir * step, K) = q;
         }
       }

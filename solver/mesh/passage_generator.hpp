@@ -19,6 +19,9 @@ struct PassageSpec {
   int upstream_elements = 7, downstream_elements = 7;  ///< axial elements inflow → leading edge, trailing edge → outflow
   int suction_elements = 7, pressure_elements = 7;     ///< pitchwise: periodic_low → suction side, pressure side → periodic_high
   int refine = 1;                                    ///< fluid refinement factor
+  /// Pitchwise spacing up- and downstream of the edges: false, the edge's spacing blends into the plane's with the
+  /// cubic Hermite weight; true, with (1 − t)⁴, so the thin cells that carry a thin edge widen within a cell or two.
+  bool fan_edges = false;
   /// Throws InputError listing every bad value.
   void validate() const;
 };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 
@@ -53,9 +54,10 @@ TEST(PassageMesh, BladeIsGenerateBladeBitForBit) {
 }
 
 TEST(PassageMesh, PeriodicSidesMatchUnderTheRotation) {
-  for (int refine : {1, 2}) {
+  for (const auto& [refine, fan] : {std::pair{1, false}, {2, false}, {1, true}, {2, true}}) {
     PassageSpec ps;
     ps.refine = refine;
+    ps.fan_edges = fan;
     const HexMesh m = generate_passage(reference_blade(), MeshConfig{}, ps);
     const auto& lo = m.node_set("periodic_low");
     const auto& hi = m.node_set("periodic_high");
@@ -75,7 +77,7 @@ TEST(PassageMesh, PeriodicSidesMatchUnderTheRotation) {
         best = std::min(best, std::hypot(p[0] - m.x[h], p[1] - m.y[h], p[2] - m.z[h]));
       worst = std::max(worst, best);
     }
-    EXPECT_LT(worst, 1e-12) << "refine " << refine;
+    EXPECT_LT(worst, 1e-12) << "refine " << refine << ", fan_edges " << fan;
     // The solver's pairing (tolerance 1e-6 of the mesh size) finds a partner for every node.
     const PeriodicLinks links = pair_periodic_nodes(m, {{"periodic_low", "periodic_high", rot}});
     EXPECT_EQ(links.slave.size(), hi.size());
@@ -106,6 +108,34 @@ double distance_to_face(const std::array<double, 3>& p, const std::array<std::ar
   double d2 = 0;
   for (int c = 0; c < 3; ++c) d2 += (point(u, v, c) - p[c]) * (point(u, v, c) - p[c]);
   return std::sqrt(d2);
+}
+
+// fluid.mesh.fan_edges: the cells that carry the thin edges up- and downstream widen, so their characteristic length
+// V/A_max (which sets the time step, paper p. 5) grows, and the mesh stays valid (generate_passage validates it).
+TEST(PassageMesh, FannedEdgesWidenTheCellsBehindTheEdges) {
+  auto shortest_at_edges = [](bool fan) {
+    PassageSpec ps;
+    ps.fan_edges = fan;
+    const HexMesh m = generate_passage(reference_blade(), MeshConfig{}, ps);
+    double shortest = INFINITY;
+    for (const char* set : {"air_leading_edge", "air_trailing_edge"})
+      for (const FaceRef& f : m.face_sets.at(set)) {
+        hex8::Nodal x, y, z;
+        for (int k = 0; k < 8; ++k) {
+          const Index n = m.connectivity[8 * static_cast<std::size_t>(f.element) + k];
+          x[k] = m.x[n];
+          y[k] = m.y[n];
+          z[k] = m.z[n];
+        }
+        hex8::Geometry g;
+        hex8::compute_geometry(x, y, z, g);
+        shortest = std::min(shortest, hex8::characteristic_length(g));
+      }
+    return shortest;
+  };
+  const double smooth = shortest_at_edges(false), fanned = shortest_at_edges(true);
+  std::printf("shortest characteristic length at the edges: %.3e m smooth, %.3e m fanned\n", smooth, fanned);
+  EXPECT_GT(fanned, 2.0 * smooth);
 }
 
 TEST(PassageMesh, FluidNodesOnTheBladeLieOnItsFaces) {
