@@ -58,11 +58,15 @@ TEST(PassageSteady, CoarsePassageSettlesWithMassFlowInEqualOut) {
   std::printf("coarse passage at %.1f ms: mdot in %.4f, out %.4f kg/s; pt in %.0f, out %.0f Pa, ratio %.4f; exit p %.0f Pa\n",
               1e3 * last.at("t"), last.at("mdot_in"), last.at("mdot_out"), last.at("pt_in"), last.at("pt_out"),
               last.at("pt_ratio"), last.at("p_exit"));
-  // Measured (5 ms): in 5.2045, out 5.2139 kg/s (0.2 %); pt_in 101,406 Pa; ratio 1.210; exit pressure 100.85 kPa.
+  // Measured (5 ms, round-2 blade): in 5.2048, out 5.2180 kg/s (0.25 %); pt_in 101,503 Pa; ratio 1.345; exit pressure
+  // 104.87 kPa (round-1 blade: ratio 1.210).
   EXPECT_NEAR(last.at("mdot_out") / last.at("mdot_in"), 1.0, 0.01);
   EXPECT_NEAR(last.at("mdot_in"), 5.216, 0.02 * 5.216);
   EXPECT_NEAR(last.at("pt_in") / 101325.0, 1.0, 0.01) << "consistency: the inflow total pressure is the standard one";
   EXPECT_GT(last.at("pt_ratio"), 1.05) << "the rotor adds total pressure";
+  // Regression guard: the blade and the gas step as of the round-2 design (ratio 1.3454); 2 % is several times the
+  // coarse flow's residual swing, far less than the 11 % the blade redesign moved it.
+  EXPECT_NEAR(last.at("pt_ratio"), 1.345, 0.02 * 1.345) << "the coarse passage's design point moved";
   // Steadiness: over the last millisecond the mass flows and the exit pressure vary by less than 1 %.
   for (const char* c : {"mdot_in", "mdot_out", "p_exit", "pt_out"}) {
     double lo = INFINITY, hi = -INFINITY;
