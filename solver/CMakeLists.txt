@@ -28,7 +28,7 @@ add_library(tamale_solver_io
 add_library(tamale::solver_io ALIAS tamale_solver_io)
 target_link_libraries(tamale_solver_io
   PUBLIC tamale::solver
-  PRIVATE tamale::warnings VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  PRIVATE tamale::warnings VTK::CommonCore VTK::CommonDataModel VTK::IOXML Eigen3::Eigen)
 
 add_executable(tamale app/main.cpp)
 target_link_libraries(tamale PRIVATE tamale::solver_io CLI11::CLI11 tamale::warnings)

@@ -101,13 +101,14 @@ void set_impulse_shape(const HexMesh& mesh, const ImpulseConfig& im, const TipPr
   auto chord = mesh.point_fields.find("chord_coordinate");
   if (span == mesh.point_fields.end() || chord == mesh.point_fields.end())
     throw InputError("the mesh lacks the point data span_coordinate/chord_coordinate that the impulse of eqs. (20)-(21) needs");
-  const double f = im.force_n * (im.scale_with_mesh ? kDefaultMidNodes / static_cast<double>(mid.size()) : 1.0);
+  const double scale = im.scale_with_mesh ? kDefaultMidNodes / static_cast<double>(mid.size()) : 1.0;
+  const double f = im.force_n * scale, ft = im.torsion_force_n * scale;
   for (Index n : mid) {
     const double y = span->second[n], xi = chord->second[n];
-    const double bend = f * (1.0 - std::cos(y * std::numbers::pi / 2.0));  // eq. (20)
+    const double shape = 1.0 - std::cos(y * std::numbers::pi / 2.0);  // eq. (20)
     double a = 0.0;
-    if (im.mode == ImpulseMode::Bending || im.mode == ImpulseMode::Both) a += bend;
-    if (im.mode == ImpulseMode::Torsion || im.mode == ImpulseMode::Both) a += bend * xi;  // eq. (21)
+    if (im.mode == ImpulseMode::Bending || im.mode == ImpulseMode::Both) a += f * shape;
+    if (im.mode == ImpulseMode::Torsion || im.mode == ImpulseMode::Both) a += ft * shape * xi;  // eq. (21)
     nodes.ex[n] = a * probes.normal[0];
     nodes.ey[n] = a * probes.normal[1];
     nodes.ez[n] = a * probes.normal[2];
@@ -259,7 +260,8 @@ RunSummary BladeStudy::run(const fs::path& out) {
   std::ofstream hist(history_tmp);
   hist << "# tamale history v1\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# medium: vacuum\n# rpm: " << config_.rotor.rpm << "\n# impulse_mode: " << to_string(config_.impulse.mode)
-       << "\n# hourglass: " << to_string(config_.structure.hourglass) << "\n# hourglass_q: " << config_.structure.hourglass_q
+       << "\n# impulse_force_n: " << config_.impulse.force_n << "\n# impulse_torsion_force_n: "
+       << config_.impulse.torsion_force_n << "\n# hourglass: " << to_string(config_.structure.hourglass) << "\n# hourglass_q: " << config_.structure.hourglass_q
        << "\n# sample_interval_s: " << config_.output.history_interval_s << "\n";
   hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"
           "work_hourglass,work_external,work_body,energy_balance\n";

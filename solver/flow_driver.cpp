@@ -12,6 +12,9 @@
 #include <numbers>
 #include <sstream>
 
+#include <Eigen/Dense>
+
+#include "solver/boundary/rotating_frame.hpp"
 #include "solver/core/error.hpp"
 #include "solver/core/log.hpp"
 #include "solver/mesh/face_geometry.hpp"
@@ -25,6 +28,7 @@
 #include "solver/mesh/passage_generator.hpp"  // passage (issue 6)
 #include "solver/mesh/column_generator.hpp"   // column (issue 11)
 #include "solver/fsi/slide_surface.hpp"
+#include "solver/time/dynamic_relaxation.hpp"
 #include "solver/time/impulse.hpp"
 #include "solver/time/time_step.hpp"
 #include "tamale_version.hpp"
@@ -90,27 +94,14 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
   }
   const bool annulus = f.mesh_kind == "annulus" || passage;
   AnnularSectorSpec sector;
+  sector.blades = f.blades;
   const bool column = f.mesh_kind == "column";
   coupled_ = f.fsi;
-  if (passage) {  // passage (issue 6): the air around the blade, rigid (air only) or elastic (issue 11: blade and air)
-    sector.blades = f.blades;
-    mesh_ = coupled_ ? build_passage_mesh(study_, flow_) : extract_block(build_passage_mesh(study_, flow_), "air");
-    sector_count_ = f.blades;
-  } else if (column) {  // issue 11: the elastic column radiating into a duct
-    mesh_ = generate_column(f.column.mesh_spec());
-  } else if (annulus) {
-    sector.hub_radius = f.hub_radius;
-    sector.tip_radius = f.tip_radius;
-    sector.blades = f.blades;
-    sector.length = f.axial_length;
-    sector.radial = f.radial;
-    sector.pitchwise = f.pitchwise;
-    sector.axial = f.axial;
-    mesh_ = generate_annular_sector(sector);
-    sector_count_ = f.blades;
-  } else {
-    mesh_ = generate_box(f.nx, f.ny, f.nz, f.lx, f.ly, f.lz);
-  }
+  // passage (issue 6): the air around the blade, rigid (air only) or elastic (issue 11: blade and air); the column
+  // (issue 11): the elastic column radiating into a duct.
+  mesh_ = build_flow_mesh(study_, flow_);
+  if (passage && !coupled_) mesh_ = extract_block(mesh_, "air");
+  if (annulus) sector_count_ = f.blades;
   if (!coupled_) mesh_.block_names = {"air"};
   FlowSetup setup;
   GasBlock b;
@@ -296,16 +287,23 @@ struct Every {
 
 RunSummary FlowStudy::run(const fs::path& out) {
   Progress progress(quiet_, study_.output.progress_interval_s);
+  if (coupled_ && pre_.done == 0 && (flow_.steady_time_s > 0 || flow_.relax_blade)) run_pre_phases(out, progress);
   RunOutputs o = open_outputs(out);
+  if (pre_.done != 0) o.run_json.update(pre_phases_json());
+  const auto [converged, converged_at] = march(o, progress, "flow", study_.time.end_s, flow_.restart_interval_s);
+  return finish_outputs(o, progress, converged, converged_at);
+}
+
+std::pair<bool, double> FlowStudy::march(RunOutputs& o, Progress& progress, const char* label, double t_end,
+                                         double checkpoint_interval_s) {
   LagrangeSolver& s = *solver_;
   LoopState& L = loop_;
   TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
-  const double t_end = study_.time.end_s;
   // History samples, checkpoints and periodic field dumps (output.fields_interval_s; 0: the start and the end only);
   // the probes follow the same time rule.
-  Every samples(study_.output.history_interval_s, L.t), checkpoints(flow_.restart_interval_s, L.t),
+  Every samples(study_.output.history_interval_s, L.t), checkpoints(checkpoint_interval_s, L.t),
       dumps(study_.output.fields_interval_s, L.t);
-  if (!restart_from_.empty()) {
+  if (!restart_from_.empty() && L.t > 0) {
     while (o.next_probe < o.probe_times.size() && o.probe_times[o.next_probe].first <= L.t * (1 + 1e-12))
       ++o.next_probe;
   } else {
@@ -341,21 +339,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
     // The impulse of eqs. (20)-(21) on a coupled blade, over [0, impulse.duration_s] (time/impulse.hpp).
     const double load = coupled_ ? impulse_weight(L.t, L.dt_prev, dt, study_.impulse.duration_s) : 0.0;
     if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, load)) fail_step(o, progress);
-    L.ke_loss += s.last_remap().kinetic_loss;
-    if (coupled_) {  // the solid's energy and the interface work of this step (issue 11)
-      const StepWork& ws = s.last_work(Medium::Solid);
-      const StepWork& wg = s.last_work(Medium::Gas);
-      energy_.solid_internal -= ws.stress;
-      energy_.solid_hourglass -= ws.hourglass;
-      energy_.body += ws.body + wg.body;
-      energy_.interface += ws.constraint;
-      energy_.external += ws.external;
-      energy_.open += wg.open;
-      energy_.advected += s.last_remap().energy_in - s.last_remap().energy_out;
-      energy_.slide_loss -= ws.constraint + wg.constraint;
-      energy_.power = ws.constraint / dt;
-    }
-    if (flow_.consistency) advance_consistency(dt);
+    account_step(dt);
     L.t += dt;
     L.dt_prev = dt;
     ++L.step;
@@ -377,17 +361,251 @@ RunSummary FlowStudy::run(const fs::path& out) {
       write_step_fields(o);
       dumps.skip_to(L.t);
     }
-    progress.report("flow", L.t, t_end, L.step, dt);
+    progress.report(label, L.t, t_end, L.step, dt);
     if (checkpoints.due(L.t)) {
       checkpoints.skip_to(L.t);
       if (L.t < t_end && !converged) save_restart(o.dir / "restart.bin");
     }
     if (converged) break;
   }
-  return finish_outputs(o, progress, converged, converged_at);
+  return {converged, converged_at};
 }
 
-FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out) const {
+void FlowStudy::account_step(double dt) {
+  const LagrangeSolver& s = *solver_;
+  loop_.ke_loss += s.last_remap().kinetic_loss;
+  if (coupled_) {  // the solid's energy and the interface work of this step (issue 11)
+    const StepWork& ws = s.last_work(Medium::Solid);
+    const StepWork& wg = s.last_work(Medium::Gas);
+    energy_.solid_internal -= ws.stress;
+    energy_.solid_hourglass -= ws.hourglass;
+    energy_.body += ws.body + wg.body;
+    energy_.interface += ws.constraint;
+    energy_.external += ws.external;
+    energy_.open += wg.open;
+    energy_.advected += s.last_remap().energy_in - s.last_remap().energy_out;
+    energy_.slide_loss -= ws.constraint + wg.constraint;
+    energy_.power = ws.constraint / dt;
+  }
+  if (flow_.consistency) advance_consistency(dt);
+}
+
+// The in-flow study before its impulse (issue 12, paper p. 6-7): "the steady flow solution was first obtained with
+// the blade held rigid", then the blade "released and numerically stopped at several instants" until it rests in
+// its steady position under the air pressure and the centripetal load, the air flowing on. The steps continue
+// across the phases (Δt^{n-1/2} of eq. 17 from the step before), and t = 0 is the impulse.
+void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
+  LagrangeSolver& s = *solver_;
+  const double wall0 = progress.elapsed();
+  auto mean_of = [](const RunOutputs& o, std::size_t k, double window) {  // mean of kAveraged[k] over the last window
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t i = o.averaged.size(); i-- > 0 && o.averaged[i][0] >= o.averaged.back()[0] - window * (1 + 1e-12);) {
+      sum += o.averaged[i][k + 1];
+      ++n;
+    }
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
+  };
+  if (flow_.steady_time_s > 0) {  // the blade held: the air's steps (fsi.lock_blade's), steady.csv and steady.pvd
+    hold_blade(true);
+    RunOutputs o = open_outputs(out, "steady.csv");
+    o.probe_times.clear();
+    o.dump_prefix = "steady";
+    o.pvd_name = "steady.pvd";
+    progress.start_phase(0.0);
+    march(o, progress, "steady", flow_.steady_time_s, 0.0);
+    o.history.close();
+    if (!o.history) throw OutputError(o.history_path.string() + ": write failed (disk full?)");
+    commit_file(o.history_path);
+    write_fields(o, "steady_final");
+    write_pvd(out / o.pvd_name, o.dumps);
+    pre_.steady_time_s = loop_.t;
+    pre_.steady_mdot = mean_of(o, 0, flow_.average_window_s);
+    pre_.steady_pt_ratio = mean_of(o, 4, flow_.average_window_s);
+    hold_blade(false);
+  }
+  if (flow_.relax_blade) {
+    // relax.csv: the blade's kinetic energy and tip displacement with the flow's mass flow and pressure ratio.
+    RunOutputs o;  // only its rows of kAveraged (the relaxed design point)
+    const fs::path relax_path = out / "relax.csv";
+    std::ofstream rcsv(temp_path(relax_path));
+    rcsv << "t,step,energy_kinetic,tip_le_normal,tip_mid_normal,tip_te_normal,mdot_in,mdot_out,pt_ratio\n";
+    const TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
+    Every rows(study_.output.history_interval_s, 0.0);
+    double t_prev = 0;
+    bool ok = true;
+    progress.start_phase(0.0);
+    const RelaxationResult res = relax_dynamically(
+        s, tc, study_.relax, ok,
+        [&](double t, long step) {
+          const double dt = t - t_prev;
+          account_step(dt);
+          t_prev = t;
+          ++loop_.step;
+          if (!rows.due(t)) return;
+          rows.skip_to(t);
+          const FaceFlow in = face_flow(s, s.boundaries().inflow.faces, study_.rotor.omega());
+          const FaceFlow ex = face_flow(s, s.boundaries().outflow.faces, study_.rotor.omega());
+          const double mdot_in = -in.mdot * sector_count_, mdot_out = ex.mdot * sector_count_;
+          const double pt_ratio = in.pt > 0 ? ex.pt / in.pt : 0.0;
+          const NodeFields& n = s.nodes();
+          rcsv << num(t) << ',' << step << ',' << num(s.last_work(Medium::Solid).kinetic) << ','
+               << num(probes_.normal_displacement(n, probes_.le)) << ',' << num(probes_.normal_displacement(n, probes_.mid))
+               << ',' << num(probes_.normal_displacement(n, probes_.te)) << ',' << num(mdot_in) << ',' << num(mdot_out)
+               << ',' << num(pt_ratio) << '\n';
+          std::array<double, 1 + kAveraged.size()> row{};
+          row[0] = t;
+          row[1] = mdot_in;
+          row[2] = mdot_out;
+          row[5] = pt_ratio;
+          o.averaged.push_back(row);
+          progress.report("relax", t, study_.relax.max_time_s, step, dt);
+        },
+        Medium::Solid, loop_.dt_prev, [this] { return blade_out_of_balance(); });
+    rcsv.close();
+    if (!rcsv) throw OutputError(relax_path.string() + ": write failed (disk full?)");
+    if (!ok) {
+      RunOutputs f = open_outputs(out, "history.csv");
+      fail_step(f, progress, "the relaxation in flow failed at its step " + std::to_string(res.steps) + ", element " +
+                                 std::to_string(s.failed_element()));
+    }
+    commit_file(relax_path);
+    loop_.dt_prev = res.dt_prev;
+    pre_.relax_converged = res.converged;
+    pre_.relax_stops = res.stops;
+    pre_.relax_steps = static_cast<double>(res.steps);
+    pre_.relax_time_s = res.time_s;
+    pre_.relax_peak_ratio = res.final_peak_ratio;
+    pre_.relax_residual = res.residual;
+    pre_.relaxed_mdot = mean_of(o, 0, flow_.average_window_s);
+    pre_.relaxed_pt_ratio = mean_of(o, 4, flow_.average_window_s);
+    std::ostringstream m;
+    m << "relaxation in flow: " << (res.converged ? "converged" : "NOT converged") << " after " << res.stops
+      << " stops, " << res.steps << " steps, " << res.time_s * 1e3 << " ms; peak ratio " << res.final_peak_ratio
+      << ", residual " << res.residual;
+    progress.message(m.str());
+    if (!res.converged) {
+      RunOutputs f = open_outputs(out, "history.csv");
+      f.run_json["pre_impulse"] = pre_phases_json()["pre_impulse"];
+      fail_step(f, progress, m.str() + " (raise relax.max_time_s or relax.tolerance)");
+    }
+  }
+  const NodeFields& n = s.nodes();
+  pre_.tip_normal_m[0] = probes_.normal_displacement(n, probes_.le);
+  pre_.tip_normal_m[1] = probes_.normal_displacement(n, probes_.mid);
+  pre_.tip_normal_m[2] = probes_.normal_displacement(n, probes_.te);
+  pre_.wall_s = progress.elapsed() - wall0;
+  pre_.done = 1;
+  // t = 0: the impulse. The energy account starts again (the stops took the blade's kinetic energy away).
+  loop_.t = 0;
+  loop_.step = 0;
+  loop_.ke_loss = 0;
+  loop_.dt_first = 0;
+  window_.clear();
+  energy_ = CoupledEnergy{};
+  energy_.initial = coupled_total_energy();
+  save_restart(out / "relaxed.bin");
+}
+
+double FlowStudy::blade_out_of_balance() const {
+  const LagrangeSolver& s = *solver_;
+  const NodeFields& n = s.nodes();
+  const Index nn = mesh_.num_nodes();
+  const double omega = study_.rotor.omega();
+  std::vector<double> r(3 * static_cast<std::size_t>(nn), 0.0);
+  double p2 = 0;
+  auto force = [&](Index i, double (&f)[3]) {
+    double bx, by;
+    centripetal_acceleration(omega, n.cur.x[i], n.cur.y[i], bx, by);
+    f[0] = n.fx[i] + n.hx[i] + n.mass[i] * bx;
+    f[1] = n.fy[i] + n.hy[i] + n.mass[i] * by;
+    f[2] = n.fz[i] + n.hz[i];
+    return n.mass[i] * n.mass[i] * (bx * bx + by * by);
+  };
+  for (Index i = 0; i < nn; ++i)
+    if (s.node_medium()[i] == static_cast<std::uint8_t>(Medium::Solid)) {
+      double f[3];
+      p2 += force(i, f);
+      for (int d = 0; d < 3; ++d) r[3 * i + d] += f[d];
+    }
+  // Each slave's rows (one, or two on the blade-tip edge): its force's part in the span of the row normals, c_k n_k
+  // with G c = (F · n_k), G the normals' Gram matrix, carried to the rows' master nodes.
+  const SlideSurface& slide = *slide_;
+  const auto& points = slide.points();
+  std::vector<std::vector<std::size_t>> rows_of(static_cast<std::size_t>(nn));
+  for (std::size_t row = 0; row < slide.rows(); ++row) rows_of[slide.row_slave(row)].push_back(row);
+  for (Index sl : slide.slave_nodes()) {
+    const auto& rows = rows_of[sl];
+    const int k = static_cast<int>(std::min<std::size_t>(rows.size(), 3));
+    if (k == 0) continue;
+    double f[3];
+    force(sl, f);
+    Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (int a = 0; a < k; ++a) {
+      const auto na = slide.last_normal(rows[a]);
+      b[a] = f[0] * na[0] + f[1] * na[1] + f[2] * na[2];
+      for (int c = 0; c < k; ++c) {
+        const auto nc = slide.last_normal(rows[c]);
+        g(a, c) = na[0] * nc[0] + na[1] * nc[1] + na[2] * nc[2];
+      }
+    }
+    const Eigen::VectorXd c = g.topLeftCorner(k, k).ldlt().solve(b.head(k));
+    for (int a = 0; a < k; ++a) {
+      const SlidePoint& p = points[rows[a]];
+      const auto na = slide.last_normal(rows[a]);
+      const auto& q = slide_faces_[p.side][p.face];
+      const double phi[4] = {0.25 * (1 - p.xi) * (1 - p.eta), 0.25 * (1 + p.xi) * (1 - p.eta),
+                             0.25 * (1 + p.xi) * (1 + p.eta), 0.25 * (1 - p.xi) * (1 + p.eta)};
+      for (int j = 0; j < 4; ++j)
+        for (int d = 0; d < 3; ++d) r[3 * q[j] + d] += phi[j] * c[a] * na[d];
+    }
+  }
+  double r2 = 0;
+  for (Index i = 0; i < nn; ++i)
+    if (s.node_medium()[i] == static_cast<std::uint8_t>(Medium::Solid))
+      for (int d = 0; d < 3; ++d)
+        if (!(n.fixed[i] >> d & 1u)) r2 += r[3 * i + d] * r[3 * i + d];
+  return p2 > 0 ? std::sqrt(r2 / p2) : 0.0;
+}
+
+void FlowStudy::hold_blade(bool held) {
+  NodeFields& nodes = solver_->nodes();
+  const auto& medium = solver_->node_medium();
+  for (Index n = 0; n < mesh_.num_nodes(); ++n)
+    if (medium[n] == static_cast<std::uint8_t>(Medium::Solid)) nodes.fixed[n] = held ? 7 : 0;
+  for (Index n : mesh_.node_set("blade_hub")) nodes.fixed[n] = 7;
+  solver_->fixed_changed();
+  flow_.lock_blade = held;  // the held blade takes the air's steps
+  if (held) {
+    solver_->set_reference_motion({});
+  } else {
+    const ReferenceMotion* follower = follower_.get();
+    solver_->set_reference_motion([follower](const double* x, const double* y, const double* z, double* xr, double* yr,
+                                             double* zr) { follower->update(x, y, z, xr, yr, zr); });
+  }
+}
+
+nlohmann::json FlowStudy::pre_phases_json() const {
+  const PrePhases& p = pre_;
+  auto change = [](double a, double b) { return b != 0 ? a / b - 1.0 : 0.0; };
+  nlohmann::json j;
+  j["steady_tip_normal_displacement_m"] = {
+      {"leading_edge", p.tip_normal_m[0]}, {"midchord", p.tip_normal_m[1]}, {"trailing_edge", p.tip_normal_m[2]}};
+  j["pre_impulse"] = {
+      {"steady_phase", {{"time_s", p.steady_time_s}, {"mdot_mean", p.steady_mdot}, {"pt_ratio_mean", p.steady_pt_ratio}}},
+      {"relax",
+       {{"converged", p.relax_converged != 0}, {"stops", p.relax_stops}, {"steps", p.relax_steps},
+        {"time_s", p.relax_time_s}, {"final_peak_ratio", p.relax_peak_ratio}, {"residual", p.relax_residual},
+        {"tolerance", study_.relax.tolerance}, {"residual_tolerance", study_.relax.residual_tolerance},
+        {"mdot_mean", p.relaxed_mdot}, {"pt_ratio_mean", p.relaxed_pt_ratio}}},
+      {"design_point_change", {{"mdot", change(p.relaxed_mdot, p.steady_mdot)},
+                               {"pt_ratio", change(p.relaxed_pt_ratio, p.steady_pt_ratio)}}},
+      {"wall_s", p.wall_s}};
+  return j;
+}
+
+FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::string& history_name) const {
   fs::create_directories(out / "fields");
   RunOutputs o;
   o.dir = out;
@@ -400,7 +618,7 @@ FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out) const {
     o.run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
                              {"from_case_sha256", restart_from_sha_}};
   write_vtu(out / "mesh.vtu", mesh_, mesh_.x, mesh_.y, mesh_.z, {});
-  o.history_path = out / "history.csv";
+  o.history_path = out / history_name;
   o.history_tmp = temp_path(o.history_path).string();
   o.history.open(o.history_tmp);
   std::ofstream& hist = o.history;
@@ -411,6 +629,13 @@ FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out) const {
          << " (rows continue after it)\n";
   hist << "# residual: RMS over air elements of (rho^{n+1} - rho^n)/(rho^{n+1} dt) per flow-through rate "
        << num(residual_rate_) << " 1/s\n";
+  if (coupled_ && flow_.mesh_kind == "passage")  // the blade's metadata, as a vacuum history has it (tamale-post)
+    hist << "# medium: flow\n# phase: " << (history_name == "history.csv" ? "impulse" : "steady (blade held)")
+         << "\n# rpm: " << study_.rotor.rpm << "\n# impulse_mode: " << to_string(study_.impulse.mode)
+         << "\n# impulse_force_n: " << study_.impulse.force_n << "\n# impulse_torsion_force_n: "
+         << study_.impulse.torsion_force_n << "\n# hourglass: " << to_string(study_.structure.hourglass)
+         << "\n# hourglass_q: " << study_.structure.hourglass_q << "\n# sample_interval_s: "
+         << study_.output.history_interval_s << "\n";
   // Columns are appended at the end only, so older readers keep working.
   if (coupled_)
     hist << "# coupled (issue 11): energy_internal, energy_kinetic, energy_total are the air's; energy_balance = solid "
@@ -468,9 +693,9 @@ void FlowStudy::write_fields(RunOutputs& o, const std::string& name) const {
 }
 
 void FlowStudy::write_step_fields(RunOutputs& o) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(loop_.step));
-  write_fields(o, name);
+  char number[32];
+  std::snprintf(number, sizeof number, "_%06lld", static_cast<long long>(loop_.step));
+  write_fields(o, o.dump_prefix + number);
 }
 
 void FlowStudy::write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
@@ -517,11 +742,11 @@ FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::
                            energy_.initial;
     const auto sum = slide_->last_impulse_sum();
     const double scale = slide_->last_master_impulse_norm();
-    const double residual = scale > 0 ? std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / scale : 0.0;
+    const double momentum = scale > 0 ? std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / scale : 0.0;
     o.history << ',' << num(ks) << ',' << num(s.strain_energy()) << ',' << num(energy_.solid_internal) << ','
               << num(energy_.solid_hourglass) << ',' << num(energy_.body) << ',' << num(energy_.power) << ','
               << num(energy_.interface) << ',' << num(energy_.slide_loss) << ',' << num(energy_.external) << ','
-              << num(balance) << ',' << num(residual) << ',' << num(energy_.open) << ',' << num(energy_.advected);
+              << num(balance) << ',' << num(momentum) << ',' << num(energy_.open) << ',' << num(energy_.advected);
   }
   o.history << '\n';
   o.last_residual = residual;
@@ -562,8 +787,10 @@ void FlowStudy::write_line_snapshot(RunOutputs& o, int line, double t) const {
 void FlowStudy::fail_step(RunOutputs& o, const Progress& progress, const std::string& why) const {
   o.history.close();
   write_fields(o, "last_good");
-  write_pvd(o.dir / "fields.pvd", o.dumps);
-  if (fs::exists(o.history_tmp)) fs::rename(o.history_tmp, o.dir / "history.failed.csv");
+  write_pvd(o.dir / o.pvd_name, o.dumps);
+  // history.csv → history.failed.csv (steady.csv → steady.failed.csv): a failed record never looks whole.
+  if (fs::exists(o.history_tmp))
+    fs::rename(o.history_tmp, o.dir / (o.history_path.stem().string() + ".failed.csv"));
   std::ostringstream msg;
   msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: ";
   if (why.empty())
@@ -675,7 +902,10 @@ void FlowStudy::save_restart(const fs::path& file) const {
   state_io::put(payload, "flow.ke_loss", loop_.ke_loss);
   state_io::put(payload, "flow.step", loop_.step);
   state_io::put(payload, "flow.steady_window", window_);
-  if (coupled_) state_io::put(payload, "coupled.energy", energy_);
+  if (coupled_) {
+    state_io::put(payload, "coupled.energy", energy_);
+    state_io::put(payload, "coupled.pre_impulse", pre_);
+  }
   solver_->save_state(payload);
   write_restart_file(file, {mesh_.num_nodes(), mesh_.num_elements(), provenance_.case_sha256, loop_.t, loop_.step},
                      payload.str());
@@ -692,7 +922,10 @@ void FlowStudy::load_restart(const fs::path& file) {
     state_io::get(in, "flow.ke_loss", loop_.ke_loss);
     state_io::get(in, "flow.step", loop_.step);
     state_io::get(in, "flow.steady_window", window_, true);
-    if (coupled_) state_io::get(in, "coupled.energy", energy_);
+    if (coupled_) {
+      state_io::get(in, "coupled.energy", energy_);
+      state_io::get(in, "coupled.pre_impulse", pre_);
+    }
     solver_->load_state(in);
   } catch (const InputError& e) {
     throw InputError(file.string() + ": " + e.what());
@@ -708,25 +941,16 @@ void FlowStudy::load_restart(const fs::path& file) {
 // the clamp on the solid's root; the air's reference mesh following the solid.
 void FlowStudy::attach_slide_surface() {
   const bool column = flow_.mesh_kind == "column";
-  auto faces_of = [&](const std::vector<std::string>& sets) {
-    std::vector<std::array<Index, 4>> out;
-    for (const std::string& name : sets)
-      for (const FaceRef& fr : mesh_.face_sets.at(name)) {
-        Index q[4];
-        face_nodes(mesh_, fr, q);
-        out.push_back({q[0], q[1], q[2], q[3]});
-      }
-    return out;
-  };
   SlideSurfaceSpec spec;
   spec.tolerance = flow_.fsi_tolerance;
   if (column) {
-    spec.sides.push_back({"solid_end", faces_of({"solid_end"}), mesh_.node_set("air_interface")});
+    spec.sides.push_back({"solid_end", face_quads(mesh_, {"solid_end"}), mesh_.node_set("air_interface")});
   } else {
-    spec.sides.push_back({"blade", faces_of({"pressure_side", "suction_side", "leading_edge", "trailing_edge"}),
+    spec.sides.push_back({"blade", face_quads(mesh_, {"pressure_side", "suction_side", "leading_edge", "trailing_edge"}),
                           mesh_.node_set("air_blade")});
-    spec.sides.push_back({"blade_tip", faces_of({"blade_tip"}), mesh_.node_set("air_blade_tip")});
+    spec.sides.push_back({"blade_tip", face_quads(mesh_, {"blade_tip"}), mesh_.node_set("air_blade_tip")});
   }
+  for (const SlideSurfaceSide& side : spec.sides) slide_faces_.push_back(side.faces);
   auto slide = std::make_unique<SlideSurface>(std::move(spec), mesh_.x.data(), mesh_.y.data(), mesh_.z.data());
   const SlideSurface& ref = *slide;
   slide_ = slide.get();
@@ -785,6 +1009,27 @@ HexMesh build_passage_mesh(const StudyConfig& study, const FlowConfig& flow) {
   PassageSpec spec = flow.passage;
   spec.blades = study.rotor.blades;
   return generate_passage(study.blade, study.mesh, spec);
+}
+
+HexMesh build_flow_mesh(const StudyConfig& study, const FlowConfig& f) {
+  if (f.mesh_kind == "passage") return build_passage_mesh(study, f);
+  if (f.mesh_kind == "column") return generate_column(f.column.mesh_spec());
+  HexMesh m;
+  if (f.mesh_kind == "annulus") {
+    AnnularSectorSpec sector;
+    sector.hub_radius = f.hub_radius;
+    sector.tip_radius = f.tip_radius;
+    sector.blades = f.blades;
+    sector.length = f.axial_length;
+    sector.radial = f.radial;
+    sector.pitchwise = f.pitchwise;
+    sector.axial = f.axial;
+    m = generate_annular_sector(sector);
+  } else {
+    m = generate_box(f.nx, f.ny, f.nz, f.lx, f.ly, f.lz);
+  }
+  m.block_names = {"air"};
+  return m;
 }
 
 }  // namespace tamale

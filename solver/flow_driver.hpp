@@ -24,6 +24,9 @@ namespace tamale {
 /// passage (issue 6): the blade and air mesh of a fluid.mesh.kind = "passage" case (generate_passage with [blade],
 /// [mesh], [rotor].blades and the fluid.mesh passage keys).
 HexMesh build_passage_mesh(const StudyConfig& study, const FlowConfig& flow);
+/// The mesh of a flow case as `tamale mesh` writes it and FlowStudy starts from: the passage's blade and air, the
+/// column's solid and gas, or the air's annular sector or box (block "air").
+HexMesh build_flow_mesh(const StudyConfig& study, const FlowConfig& flow);
 
 class FlowStudy {
  public:
@@ -78,7 +81,39 @@ class FlowStudy {
     nlohmann::json run_json;                                          ///< run.json so far
     RunSummary summary;
     std::int64_t first_step = 0;  ///< loop_.step when this run started
+    std::string dump_prefix = "step";  ///< fields/PREFIX_NNNNNN.vtu of the periodic dumps
+    std::string pvd_name = "fields.pvd";
   };
+  /// The in-flow study's phases before the impulse (issue 12, paper p. 6-7): what they found, kept in restart.bin so
+  /// that a run continued from relaxed.bin reports them too.
+  struct PrePhases {
+    double done = 0;                        ///< 1 once the blade is released and relaxed (t = 0 is the impulse)
+    double steady_time_s = 0;               ///< the held-blade phase simulated [s]
+    double steady_mdot = 0, steady_pt_ratio = 0;  ///< its mean over output.average_window_s
+    double relaxed_mdot = 0, relaxed_pt_ratio = 0;  ///< the relaxation's mean over its last average_window_s
+    double relax_converged = 0, relax_stops = 0, relax_steps = 0, relax_time_s = 0, relax_peak_ratio = 0,
+           relax_residual = 0;
+    double tip_normal_m[3] = {0, 0, 0};     ///< relaxed LE, mid-chord, TE displacement normal to the tip chord (Table 3)
+    double wall_s = 0;                      ///< wall time of the phases [s]
+  };
+  PrePhases pre_;
+  /// The held-blade steady phase (steady.csv) and the relaxation of the released blade (relax.csv), then relaxed.bin:
+  /// the state at t = 0 of the impulse, from which other studies can start (--restart DIR/relaxed.bin).
+  void run_pre_phases(const std::filesystem::path& out, Progress& progress);
+  /// Holds every blade node (the blade at rest in the flow) or releases it to the clamp on its hub.
+  void hold_blade(bool held);
+  /// The time loop from loop_.t to `t_end`: history rows, probes, dumps, checkpoints every `checkpoint_interval_s`
+  /// (0: none), the steadiness stop; returns (converged, converged_at).
+  std::pair<bool, double> march(RunOutputs& o, Progress& progress, const char* label, double t_end,
+                                double checkpoint_interval_s);
+  /// What every step adds besides the solver's: the remap loss, the coupled energy account, the consistency loop.
+  void account_step(double dt);
+  nlohmann::json pre_phases_json() const;
+  /// The blade's out-of-balance force relative to its centripetal load: internal and centripetal forces on the blade
+  /// nodes plus the air's force on each slave node, its part normal to the slave's surfaces carried to the master face
+  /// nodes by the bilinear weights (what the slide surface transmits at rest); the relaxation's force test.
+  double blade_out_of_balance() const;
+  std::vector<std::vector<std::array<Index, 4>>> slide_faces_;  ///< master faces of each slide-surface side
   /// The coupled model (issue 11): energy of the solid and the interface work, summed over the steps (restart state).
   struct CoupledEnergy {
     double initial = 0;          ///< total energy at t = 0 [J]
@@ -110,7 +145,7 @@ class FlowStudy {
   std::vector<double> rho_before_;      ///< element densities before a sampled step [kg/m³]
   /// Creates `out` and writes what is known before the first step: run.json's header, mesh.vtu, history.csv's header
   /// lines (the file stays open); sorts the line-probe times.
-  RunOutputs open_outputs(const std::filesystem::path& out) const;
+  RunOutputs open_outputs(const std::filesystem::path& out, const std::string& history_name = "history.csv") const;
   /// The CFL factor at time t [s] (time.cfl_start → time.cfl over time.cfl_ramp_s).
   double cfl_at(double t) const;
   /// DIR/fields/NAME.vtu: velocity, density, pressure and the derived flow fields at the solver's current level

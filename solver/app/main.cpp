@@ -51,7 +51,7 @@ Loaded load_case(const std::string& path, const std::vector<std::string>& sets) 
   CaseReader reader(path, sets);
   Loaded l;
   l.config = read_config(reader);
-  l.flow = read_flow_config(reader);  // flow (issue 5): case.kind = "flow" and its keys
+  l.flow = read_flow_config(reader, l.config);  // flow (issue 5): case.kind = "flow" and its keys
   reader.finish();
   l.provenance = {path, reader.sha256(), sets, reader.resolved()};
   for (const char* k : kLocatedKeys) l.where[k] = reader.location(k);
@@ -104,29 +104,7 @@ void check_mesh_size(const Loaded& l) {
 // The case's mesh: the flow mesh of a box, annulus or passage flow case, else the blade (generated or mesh.file). A
 // damaged mesh.file is reported with the case file line and key.
 HexMesh case_mesh(const Loaded& l, const std::string& case_file) {
-  const FlowConfig& f = l.flow;
-  if (f.enabled && f.mesh_kind == "passage") return build_passage_mesh(l.config, f);
-  if (f.enabled && f.mesh_kind == "column") {  // issue 11: as FlowStudy builds it
-    return generate_column(f.column.mesh_spec());
-  }
-  if (f.enabled && f.mesh_kind == "annulus") {
-    AnnularSectorSpec sector;  // as FlowStudy builds it
-    sector.hub_radius = f.hub_radius;
-    sector.tip_radius = f.tip_radius;
-    sector.blades = f.blades;
-    sector.length = f.axial_length;
-    sector.radial = f.radial;
-    sector.pitchwise = f.pitchwise;
-    sector.axial = f.axial;
-    HexMesh m = generate_annular_sector(sector);
-    m.block_names = {"air"};
-    return m;
-  }
-  if (f.enabled) {
-    HexMesh m = generate_box(f.nx, f.ny, f.nz, f.lx, f.ly, f.lz);
-    m.block_names = {"air"};
-    return m;
-  }
+  if (l.flow.enabled) return build_flow_mesh(l.config, l.flow);  // as FlowStudy builds it
   try {
     return build_study_mesh(l.config, fs::path(case_file).parent_path());
   } catch (const InputError& e) {
@@ -150,8 +128,8 @@ void prepare_output_file(const std::string& out) {
 // Documents the keys from the same declarations that read them (no validation: there is no file).
 void print_keys() {
   CaseReader reader;
-  read_config(reader);
-  read_flow_config(reader);  // a reader without a file documents the flow keys too
+  const StudyConfig study = read_config(reader);
+  read_flow_config(reader, study);  // a reader without a file documents the flow keys too
   std::cout << "| key | type | default | range / choices | unit | meaning |\n|---|---|---|---|---|---|\n";
   for (const auto& d : reader.docs())
     std::cout << "| `" << d.key << "` | " << d.type << " | " << d.default_value << " | " << d.range << " | " << d.unit

@@ -23,9 +23,15 @@ StudyConfig read_config(CaseReader& r) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   StudyConfig c;
   c.title = r.string("title", std::string(), "a one-line description of the study");
+  // One schema: case.kind picks the phases of a study. A blade study must say its speed and impulse; a flow case
+  // (a Sod tube, a duct) need not declare a rotor or an impulse it does not have.
+  c.flow_case = r.choice("case.kind", "blade", {"blade", "flow"},
+                         "blade: the blade study (structure in vacuum); flow: a gas run on a box, annulus, passage "
+                         "or column ([fluid] keys)") == "flow";
 
   c.rotor.blades = static_cast<int>(r.integer("rotor.blades", 18, 1, 1000, "blade count (pitch angle 2π/N)"));
-  c.rotor.rpm = r.number("rotor.rpm", std::nullopt, 0.0, 2e5, "rev/min", "rotation speed about the +z (machine) axis");
+  c.rotor.rpm = r.number("rotor.rpm", c.flow_case ? std::optional<double>(0.0) : std::nullopt, 0.0, 2e5, "rev/min",
+                         "rotation speed about the +z (machine) axis (required of a blade study; flow cases: 0)");
 
   BladeConfig& b = c.blade;
   const BladeConfig ref;  // the reference blade's values are the defaults
@@ -72,10 +78,14 @@ StudyConfig read_config(CaseReader& r) {
   s.shock_q_quadratic = r.number("structure.shock_q_quadratic", 1.5, 0, 10, "", "quadratic shock-viscosity coefficient");
 
   ImpulseConfig& im = c.impulse;
-  const std::string mode = r.choice("impulse.mode", "", {"bending", "torsion", "both", "none"},
-                                    "impulse shape: eq. (20) bending, eq. (21) torsion, both at once, or none");
+  const std::string mode = r.choice("impulse.mode", c.flow_case ? "none" : "", {"bending", "torsion", "both", "none"},
+                                    "impulse shape: eq. (20) bending, eq. (21) torsion, both at once, or none "
+                                    "(required of a blade study; flow cases: none)");
   im.mode = mode == "torsion" ? ImpulseMode::Torsion : mode == "both" ? ImpulseMode::Both : mode == "none" ? ImpulseMode::None : ImpulseMode::Bending;
   im.force_n = r.number("impulse.force_n", 5.0, 0, 1e9, "N", "peak nodal force f of eqs. (20)-(21)");
+  im.torsion_force_n = r.number("impulse.torsion_force_n", im.force_n, 0, 1e9, "N",
+                                "peak nodal force of eq. (21)'s term (mode torsion, and the torsion part of both); "
+                                "default impulse.force_n");
   im.duration_s = r.number("impulse.duration_s", 100e-6, 1e-12, 1e3, "s", "impulse duration");
   im.scale_with_mesh = r.boolean("impulse.scale_with_mesh", true,
                                  "scale the nodal force by (default mid-surface node count / actual) so refinement keeps the total load");

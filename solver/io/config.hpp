@@ -50,6 +50,7 @@ enum class ImpulseMode { None, Bending, Torsion, Both };
 struct ImpulseConfig {
   ImpulseMode mode = ImpulseMode::Bending;
   double force_n = 5;          ///< peak nodal force f of eqs. (20)-(21) [N]
+  double torsion_force_n = 5;  ///< f of eq. (21)'s term (torsion, and the torsion part of both) [N]; default force_n
   double duration_s = 100e-6;  ///< [s]
   bool scale_with_mesh = true; ///< keep the total load of the default mesh when the mesh is refined
 };
@@ -84,6 +85,7 @@ struct ModalConfig {
 
 struct StudyConfig {
   std::string title;
+  bool flow_case = false;  ///< case.kind == "flow" (the flow keys of flow_config.hpp apply; rotor.rpm defaults to 0)
   RotorConfig rotor;
   BladeConfig blade;
   MeshConfig mesh;

@@ -7,11 +7,10 @@
 
 namespace tamale {
 
-FlowConfig read_flow_config(CaseReader& r) {
+FlowConfig read_flow_config(CaseReader& r, const StudyConfig& study) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   FlowConfig c;
-  c.enabled = r.choice("case.kind", "blade", {"blade", "flow"},
-                       "blade: the blade study (structure in vacuum); flow: a gas run on a box ([fluid] keys)") == "flow";
+  c.enabled = study.flow_case;  // case.kind, read by read_config
   if (!c.enabled && !r.path().empty()) return c;
   c.gamma = r.number("fluid.gamma", 1.4, 1.0001, 5.0, "", "ratio of specific heats of the ideal gas");
   c.gas_constant = r.number("fluid.gas_constant", 287.0, 1e-6, 1e6, "J/(kg K)", "specific gas constant");
@@ -33,6 +32,14 @@ FlowConfig read_flow_config(CaseReader& r) {
                       "false: a rigid slip wall");
     c.lock_blade = r.boolean("fsi.lock_blade", false,
                              "with fsi.enabled: hold every blade node (the coupled model with the blade at rest)");
+    // The in-flow study (issue 12, paper p. 6-7): the steady flow about the held blade, the blade released and
+    // relaxed under the air load and the centripetal load, then the impulse at t = 0.
+    c.steady_time_s = r.number("fsi.steady_time_s", 0.0, 0, 10, "s",
+                               "with fsi.enabled: hold the blade this long while the flow settles (steady.csv), then "
+                               "release it (0: released at once)");
+    c.relax_blade = r.boolean("fsi.relax", false,
+                              "with fsi.enabled: relax the released blade in the flowing air by kinetic-energy stops of "
+                              "the blade alone ([relax] keys; relax.csv), then the impulse at t = 0");
   }
   if (c.mesh_kind == "column" || c.fsi || documenting)
     c.fsi_tolerance = r.number("fsi.tolerance", 1e-6, 0, inf, "m",

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "solver/io/case_file.hpp"
+#include "solver/io/config.hpp"
 #include "solver/mesh/column_generator.hpp"
 #include "solver/mesh/passage_generator.hpp"  // passage (issue 6)
 
@@ -46,6 +47,8 @@ struct FlowConfig {
   /// The coupled model (issue 11): the solid joined to the air by the slide surface (fsi/slide_surface.hpp).
   bool fsi = false;          ///< fsi.enabled (passage) or a column
   bool lock_blade = false;   ///< fsi.lock_blade: every blade node held
+  double steady_time_s = 0;  ///< fsi.steady_time_s: the blade held while the flow settles, then released [s]
+  bool relax_blade = false;  ///< fsi.relax: the released blade relaxed in the flow ([relax] keys) before the impulse
   double fsi_tolerance = 1e-6;  ///< fsi.tolerance [m]
   ColumnConfig column;
   bool slip_inflow_plane = false, slip_outflow_plane = false;  ///< annulus: closed (slip) axial ends
@@ -90,6 +93,6 @@ struct FlowConfig {
 };
 
 /// A reader without a file (`tamale keys`) goes on past case.kind to document the flow keys too.
-FlowConfig read_flow_config(CaseReader& reader);
+FlowConfig read_flow_config(CaseReader& reader, const StudyConfig& study);
 
 }  // namespace tamale

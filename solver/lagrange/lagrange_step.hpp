@@ -117,6 +117,8 @@ class LagrangeSolver {
   void load_state(std::istream& in);
 
   NodeFields& nodes() { return nodes_; }
+  /// After NodeFields::fixed changed (the in-flow study releasing its held blade): the clamp's node list is rebuilt.
+  void fixed_changed() { constrained_nodes_.clear(); }
   const NodeFields& nodes() const { return nodes_; }
   const ElementFields& elements() const { return elems_; }
   const HexMesh& mesh() const { return mesh_; }

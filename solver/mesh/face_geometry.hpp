@@ -1,6 +1,11 @@
 // The faces of a mesh's hexahedra as boundary code sees them: the four corner nodes of a FaceRef (hex8::kFaces order,
 // outward) and the face's area vector at given nodal positions.
 #pragma once
+#include <array>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
 #include "solver/element/hex8.hpp"
 #include "solver/mesh/hex_mesh.hpp"
 
@@ -20,6 +25,18 @@ inline void face_area_vector(const double* x, const double* y, const double* z, 
   a[0] = 0.5 * (d1[1] * d2[2] - d1[2] * d2[1]);
   a[1] = 0.5 * (d1[2] * d2[0] - d1[0] * d2[2]);
   a[2] = 0.5 * (d1[0] * d2[1] - d1[1] * d2[0]);
+}
+
+/// The corner nodes of every face of the named face sets, in order (the slide surface's master quads).
+inline std::vector<std::array<Index, 4>> face_quads(const HexMesh& m, std::initializer_list<const char*> sets) {
+  std::vector<std::array<Index, 4>> out;
+  for (const char* name : sets)
+    for (const FaceRef& fr : m.face_sets.at(name)) {
+      Index q[4];
+      face_nodes(m, fr, q);
+      out.push_back({q[0], q[1], q[2], q[3]});
+    }
+  return out;
 }
 
 }  // namespace tamale

@@ -206,7 +206,7 @@ int run_modal_command(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     CaseReader reader(case_file, sets);
     const StudyConfig config = read_config(reader);
-    const FlowConfig flow = read_flow_config(reader);
+    const FlowConfig flow = read_flow_config(reader, config);
     reader.finish();
     if (flow.enabled) throw InputError(case_file + ": tamale modal analyses a blade case (case.kind = \"blade\")");
     if (out.empty()) throw InputError("-o: the output directory is empty text");

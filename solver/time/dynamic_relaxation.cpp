@@ -27,7 +27,8 @@ double out_of_balance_ratio(const LagrangeSolver& s, Medium medium) {
 }
 
 RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& tc, const RelaxConfig& c, bool& ok,
-                                   const std::function<void(double, long)>& on_step, Medium medium) {
+                                   const std::function<void(double, long)>& on_step, Medium medium, double dt_prev,
+                                   const std::function<double()>& residual) {
   // A model of this medium alone stops as stop_motion() does (the same operations, so the same bits).
   const bool alone = !s.has(medium == Medium::Solid ? Medium::Gas : Medium::Solid);
   auto stop = [&] {
@@ -38,8 +39,9 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   };
   RelaxationResult r;
   ok = true;
-  double t = 0, dt_prev = 0, last_ke = 0, peak_max = 0;
+  double t = 0, last_ke = 0, peak_max = 0;
   long step = 0;
+  auto passes = [&] { return r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance; };
   while (t < c.max_time_s) {
     const double dt = tc.next(s.stable_dt(), dt_prev, t, c.max_time_s);
     if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) {
@@ -57,8 +59,8 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
       r.final_peak_ratio = last_ke / peak_max;
       stop();
       last_ke = 0;
-      r.residual = out_of_balance_ratio(s, medium);
-      if (r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance) {
+      r.residual = residual ? residual() : out_of_balance_ratio(s, medium);
+      if (passes()) {
         r.converged = true;
         break;
       }
@@ -68,6 +70,7 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   }
   r.steps = step;
   r.time_s = t;
+  r.dt_prev = dt_prev;
   if (ok) stop();
   return r;
 }

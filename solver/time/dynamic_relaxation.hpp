@@ -18,7 +18,9 @@ struct RelaxationResult {
   long steps = 0;
   double time_s = 0, final_peak_ratio = 0;
   double residual = 0;  ///< |out-of-balance force| / |centripetal load| at the last stop
+  double dt_prev = 0;   ///< the last step taken [s] (a following phase continues the staggered steps from it)
 };
+
 
 /// |Σ F| over the free degrees of freedom (stress, hourglass, centripetal) of one medium's nodes relative to their
 /// |centripetal load|.
@@ -26,9 +28,12 @@ double out_of_balance_ratio(const LagrangeSolver& solver, Medium medium = Medium
 
 /// Relaxes with zero external load. `on_step(t, step)` is called after each step (progress, history); the medium
 /// ends at rest. Only `medium` is stopped and tested (the blade relaxing in flowing air: the air keeps flowing, p. 6).
+/// `residual` replaces out_of_balance_ratio as the force test (the blade in air: the air's load reaches it through the
+/// slide surface, which the nodal force arrays do not hold). `dt_prev` continues the steps of a phase before (0: none).
 /// Returns false in `ok` if an element failed (the solver's `cur` then holds the last good state).
 RelaxationResult relax_dynamically(LagrangeSolver& solver, const TimeStepController& tc, const RelaxConfig& config,
                                    bool& ok, const std::function<void(double, long)>& on_step = {},
-                                   Medium medium = Medium::Solid);
+                                   Medium medium = Medium::Solid, double dt_prev = 0,
+                                   const std::function<double()>& residual = {});
 
 }  // namespace tamale

@@ -29,20 +29,10 @@ struct Coarse {
     PassageSpec p;
     p.upstream_elements = p.downstream_elements = p.suction_elements = p.pressure_elements = 3;
     mesh = generate_passage(blade, m, p);
-    auto faces_of = [&](std::initializer_list<const char*> sets) {
-      std::vector<std::array<Index, 4>> out;
-      for (const char* name : sets)
-        for (const FaceRef& fr : mesh.face_sets.at(name)) {
-          Index q[4];
-          face_nodes(mesh, fr, q);
-          out.push_back({q[0], q[1], q[2], q[3]});
-        }
-      return out;
-    };
     SlideSurfaceSpec spec;
-    spec.sides.push_back({"blade", faces_of({"pressure_side", "suction_side", "leading_edge", "trailing_edge"}),
+    spec.sides.push_back({"blade", face_quads(mesh, {"pressure_side", "suction_side", "leading_edge", "trailing_edge"}),
                           mesh.node_set("air_blade")});
-    spec.sides.push_back({"blade_tip", faces_of({"blade_tip"}), mesh.node_set("air_blade_tip")});
+    spec.sides.push_back({"blade_tip", face_quads(mesh, {"blade_tip"}), mesh.node_set("air_blade_tip")});
     slide = std::make_unique<SlideSurface>(spec, mesh.x.data(), mesh.y.data(), mesh.z.data());
     std::vector<Index> moving, fixed;
     std::vector<double> radius(mesh.num_nodes(), 0.0);
