@@ -9,6 +9,7 @@ add_library(tamale_post
   envelope_fit.cpp
   matrix_pencil.cpp
   damping.cpp
+  interface_work.cpp
   compare.cpp
   report.cpp
   riemann_exact.cpp

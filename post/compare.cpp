@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "post/error.hpp"
+#include "post/interface_work.hpp"
 
 namespace tamale::post {
 
@@ -17,7 +18,31 @@ bool CompareReport::ok() const {
 
 namespace {
 
+// The blade's energy columns of a vacuum history and their names in a flow history (whose energy_kinetic,
+// energy_internal and energy_total are the air's).
+constexpr std::pair<const char*, const char*> kBladeColumns[] = {{"energy_kinetic", "energy_solid_kinetic"},
+                                                                 {"energy_strain", "energy_solid_strain"},
+                                                                 {"energy_internal", "energy_solid_internal"},
+                                                                 {"work_hourglass", "work_solid_hourglass"}};
+
+// The column of B that holds what `name` holds in A: the same name, except between a vacuum and a flow history,
+// where the blade's energies are renamed and the air's have no counterpart ("").
+std::string counterpart(const std::string& name, bool a_flow, bool b_flow) {
+  if (a_flow == b_flow) return name;
+  for (const auto& [vacuum_name, flow_name] : kBladeColumns) {
+    if (!a_flow && name == vacuum_name) return flow_name;
+    if (a_flow && name == flow_name) return vacuum_name;
+  }
+  if (a_flow && (name == "energy_kinetic" || name == "energy_internal" || name == "energy_total")) return "";
+  return name;
+}
+
 void compare_histories(const Series& a, const Series& b, const CompareOptions& o, CompareReport& r) {
+  const bool a_flow = is_flow_history(a), b_flow = is_flow_history(b);
+  if (a_flow != b_flow)
+    r.notes.push_back(std::string("A is a ") + (a_flow ? "flow" : "vacuum") + " history, B a " +
+                      (b_flow ? "flow" : "vacuum") + " one: the blade's energies are compared under their names in each "
+                      "(energy_kinetic <-> energy_solid_kinetic, ...), the air's energies are not compared");
   // Aligned: the same uniform grid from the same t0 (B may be shorter), so row i of A is row i of B.
   const bool aligned = std::abs(a.dt - b.dt) <= 1e-9 * a.dt && std::abs(a.t.front() - b.t.front()) <= 1e-9 * a.dt;
   std::vector<std::size_t> rows;  // rows of A inside B's time span (and before t_end, if set)
@@ -50,10 +75,18 @@ void compare_histories(const Series& a, const Series& b, const CompareOptions& o
                          " samples" + (limited ? "" : " (set a span with --t-end to compare a shorter run)"));
   if (at.size() < 2) return;
   for (std::size_t k = 0; k < a.names.size(); ++k) {
-    const auto& name = a.names[k];
-    if (name == "step" || name == "dt") continue;
+    const auto& a_name = a.names[k];
+    if (a_name == "step" || a_name == "dt") continue;
+    const std::string name = counterpart(a_name, a_flow, b_flow);
+    if (name.empty()) {
+      r.notes.push_back("column '" + a_name + "' of A is the air's: not compared with the vacuum run B");
+      continue;
+    }
     if (!b.has_column(name)) {
-      r.problems.push_back("column '" + name + "' missing in B");
+      if (a_flow != b_flow)  // a flow run's air and interface columns have no vacuum counterpart
+        r.notes.push_back("column '" + a_name + "' only in A (" + (a_flow ? "flow" : "vacuum") + " history)");
+      else
+        r.problems.push_back("column '" + name + "' missing in B");
       continue;
     }
     const auto& xa = a.columns[k];
@@ -68,11 +101,15 @@ void compare_histories(const Series& a, const Series& b, const CompareOptions& o
         worst_b = vb;
       }
     }
-    r.checked.push_back({"history " + name + " (largest difference over t)", worst_a, worst_b, worst,
-                         o.atol + o.rtol * scale});
+    r.checked.push_back({"history " + (name == a_name ? name : a_name + " / B's " + name) +
+                             " (largest difference over t)",
+                         worst_a, worst_b, worst, o.atol + o.rtol * scale});
   }
-  for (const auto& name : b.names)
-    if (!a.has_column(name) && name != "step" && name != "dt") r.notes.push_back("column '" + name + "' only in B");
+  for (const auto& name : b.names) {
+    const std::string in_a = counterpart(name, b_flow, a_flow);
+    if ((in_a.empty() || !a.has_column(in_a)) && name != "step" && name != "dt")
+      r.notes.push_back("column '" + name + "' only in B");
+  }
 }
 
 void compare_modes(const Series& a, const Series& b, const CompareOptions& o, CompareReport& r) {

@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "post/error.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace tamale::post {
 namespace {
@@ -20,6 +23,30 @@ std::string format(double v) {
 }
 
 std::string window_text(const Window& w) { return format(w.begin) + ":" + format(w.end) + " s"; }
+
+// The paper's Table 4 amplitude for a mode: by name (bending, torsion); an unnamed mode by the run's impulse when it
+// excites one mode and one was found, else by frequency order (mode 1 first bending, mode 2 first torsion).
+double paper_amplitude_of(const std::string& name, std::size_t index, std::size_t count, const std::string& impulse,
+                          std::string& how) {
+  if (name == "bending") return kPaperAmplitudeBendingM;
+  if (name == "torsion") return kPaperAmplitudeTorsionM;
+  if (count == 1 && (impulse == "bending" || impulse == "torsion")) {
+    how = name + " taken as the " + impulse + " mode (the run's impulse_mode, one mode found)";
+    return impulse == "bending" ? kPaperAmplitudeBendingM : kPaperAmplitudeTorsionM;
+  }
+  if (index < 2) {
+    how = name + " taken as the first " + std::string(index == 0 ? "bending" : "torsion") +
+          " mode by frequency order (name the modes with --names bending,torsion)";
+    return index == 0 ? kPaperAmplitudeBendingM : kPaperAmplitudeTorsionM;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+bool disagree(double a, double sa, double b, double sb, double factor) {
+  if (!std::isfinite(a) || !std::isfinite(b)) return false;
+  const double combined = std::hypot(std::isfinite(sa) ? sa : 0.0, std::isfinite(sb) ? sb : 0.0);
+  return std::abs(a - b) > factor * combined;
+}
 
 const Window* find_window(const std::map<std::string, Window>& windows, const std::string& name, std::size_t index) {
   if (const auto it = windows.find(name); it != windows.end()) return &it->second;
@@ -116,8 +143,18 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     mode.peak_relative_psd = peaks[m].relative_psd;
     mode.response = std::move(responses[m]);
     const double f_peak = mode.band.peak_hz;
-    const Window* given_frequency_window = find_window(options.frequency_windows, mode.name, m);
-    const Window* given_fit_window = find_window(options.fit_windows, mode.name, m);
+    // A window given for "bending"/"torsion" goes, when no mode carries that name, to the mode that gets that kind's
+    // default windows (mode 1, mode 2), as the default windows do.
+    const auto given = [&](const std::map<std::string, Window>& windows) -> const Window* {
+      if (const Window* w = find_window(windows, mode.name, m)) return w;
+      const std::string kind_name = kind == 0 ? "bending" : kind == 1 ? "torsion" : "";
+      if (kind_name.empty() || std::find(options.names.begin(), options.names.end(), kind_name) != options.names.end())
+        return nullptr;
+      const auto it = windows.find(kind_name);
+      return it == windows.end() ? nullptr : &it->second;
+    };
+    const Window* given_frequency_window = given(options.frequency_windows);
+    const Window* given_fit_window = given(options.fit_windows);
     // Asked for: named, given a window, or counted by max_modes. Only such a mode's failure fails the analysis.
     const bool requested =
         m < options.names.size() || given_frequency_window || given_fit_window || options.peaks.max_modes > 0;
@@ -190,6 +227,21 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     for (const auto& w : mode.warnings) run.warnings.push_back(mode.name + ": " + w);
     run.modes.push_back(std::move(mode));
   }
+  // A window that no mode took (a misspelt name, an index beyond the modes found) would otherwise pass unnoticed.
+  for (const auto* windows : {&options.fit_windows, &options.frequency_windows})
+    for (const auto& [key, w] : *windows) {
+      bool used = false;
+      for (std::size_t m = 0; m < bands.size(); ++m) {
+        const std::size_t kind = kind_of(m);
+        used = used || key == name_of(m) || key == std::to_string(m + 1) ||
+               (((kind == 0 && key == "bending") || (kind == 1 && key == "torsion")) &&
+                std::find(options.names.begin(), options.names.end(), key) == options.names.end());
+      }
+      if (!used)
+        run.warnings.push_back(std::string(windows == &options.fit_windows ? "--window " : "--freq-window ") + key +
+                               "=" + window_text(w) + " matches no mode found (modes are named by --names or "
+                               "numbered from 1 in frequency order)");
+    }
   if (run.modes.empty())
     throw AnalysisError(run.source + ": no mode could be analysed (" + run.warnings.back() + ")");
   if (bands.size() < options.names.size()) {
@@ -204,6 +256,27 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
                                                                  ": see --min-peak"));
   }
   return run;
+}
+
+double impulse_force_of(const Series& series) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if (series.metadata.count("impulse_force_n")) {
+    try {
+      return series.metadata_number("impulse_force_n");
+    } catch (const InputError&) {
+      return nan;
+    }
+  }
+  const auto run_json = series.source.parent_path() / "run.json";
+  std::ifstream in(run_json);
+  if (!in) return nan;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    const auto& f = j.at("parameters").at("impulse").at("force_n");
+    if (f.is_number()) return f.get<double>();
+  } catch (const nlohmann::json::exception&) {
+  }
+  return nan;
 }
 
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options) {
@@ -264,6 +337,62 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
                            format(d.zeta_aero_alt_std));
     for (const auto& w : d.warnings) report.warnings.push_back(d.name + ": " + w);
     report.modes.push_back(std::move(d));
+  }
+  // The third estimator, from the flow run alone: all its filtered modes enter the energy fit.
+  try {
+    report.interface_work = estimate_interface_work(flow, report.flow, options.interface_work);
+  } catch (const AnalysisError& e) {
+    report.interface_work = {};
+    report.interface_work.note = std::string("interface-work estimate failed: ") + e.what();
+    report.warnings.push_back(report.interface_work.note);
+  }
+  for (const auto& w : report.interface_work.warnings) report.warnings.push_back("interface work: " + w);
+  for (auto& d : report.modes)
+    for (const auto& iw : report.interface_work.modes)
+      if (iw.name == d.flow.name) {
+        d.zeta_aero_iw = iw.zeta;
+        d.zeta_aero_iw_std = iw.zeta_std;
+      }
+  // Where the estimators disagree by more than their uncertainties, say so.
+  for (auto& d : report.modes) {
+    if (disagree(d.zeta_aero_iw, d.zeta_aero_iw_std, d.zeta_aero, d.zeta_aero_std, options.disagreement_factor))
+      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format(d.zeta_aero_iw) + " +- " +
+                                format(d.zeta_aero_iw_std) + " and from the two-pass envelope " + format(d.zeta_aero) +
+                                " +- " + format(d.zeta_aero_std) + " differ by more than " +
+                                format(options.disagreement_factor) + "x their combined uncertainty");
+    if (disagree(d.zeta_aero_iw, d.zeta_aero_iw_std, d.zeta_aero_alt, d.zeta_aero_alt_std, options.disagreement_factor))
+      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format(d.zeta_aero_iw) + " +- " +
+                                format(d.zeta_aero_iw_std) + " and from the matrix pencil " + format(d.zeta_aero_alt) +
+                                " +- " + format(d.zeta_aero_alt_std) + " differ by more than " +
+                                format(options.disagreement_factor) + "x their combined uncertainty");
+  }
+  // zeta_a scaled to the paper's blade (issue 12): x A_paper / A_ours at the paper's 5 N impulse.
+  report.impulse_force_n = impulse_force_of(flow);
+  report.vacuum_impulse_force_n = impulse_force_of(vacuum);
+  if (!std::isfinite(report.impulse_force_n) || !(report.impulse_force_n > 0)) {
+    report.notes.push_back("zeta_a scaled to the paper's blade: n/a (the flow history has no '# impulse_force_n:' "
+                           "metadata and no run.json parameters.impulse.force_n)");
+  } else {
+    if (std::isfinite(report.vacuum_impulse_force_n) && report.vacuum_impulse_force_n != report.impulse_force_n)
+      report.warnings.push_back("impulse force differs: vacuum " + format(report.vacuum_impulse_force_n) +
+                                " N, flow " + format(report.impulse_force_n) +
+                                " N (the two-pass fit assumes the same impulse, paper p. 8)");
+    std::string impulse;
+    if (const auto it = flow.metadata.find("impulse_mode"); it != flow.metadata.end()) impulse = it->second;
+    for (std::size_t m = 0; m < report.modes.size(); ++m) {
+      auto& d = report.modes[m];
+      std::string how;
+      d.paper_amplitude = paper_amplitude_of(d.name, m, report.modes.size(), impulse, how);
+      if (!how.empty()) report.notes.push_back("paper A: " + how);
+      d.amplitude_at_paper_impulse = d.flow.fit.amplitude * kPaperImpulseForceN / report.impulse_force_n;
+      d.mass_scale = d.paper_amplitude / d.amplitude_at_paper_impulse;
+      d.zeta_aero_scaled = d.zeta_aero * d.mass_scale;
+      d.zeta_aero_alt_scaled = d.zeta_aero_alt * d.mass_scale;
+      d.zeta_aero_iw_scaled = d.zeta_aero_iw * d.mass_scale;
+    }
+    report.notes.push_back("zeta_a scaled to the paper's blade = zeta_a x A_paper / A_ours, A_ours = flow first-pass A "
+                           "x 5 N / " + format(report.impulse_force_n) + " N (the impulse of the flow run; the paper's "
+                           "is 5 N, p. 6): the same aerodynamic damping force on a blade of the paper's modal mass");
   }
   for (std::size_t k = 0; k < fm.size(); ++k)
     if (!flow_used[k])

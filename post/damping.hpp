@@ -4,12 +4,14 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "post/envelope_fit.hpp"
 #include "post/extrema.hpp"
+#include "post/interface_work.hpp"
 #include "post/matrix_pencil.hpp"
 #include "post/mode_filter.hpp"
 #include "post/series.hpp"
@@ -32,6 +34,7 @@ struct AnalysisOptions {
   PeakOptions peaks;
   FilterOptions filter;
   PencilOptions pencil;
+  InterfaceWorkOptions interface_work;           ///< the third estimator (damping only)
   std::size_t min_extrema = 15;                  ///< fewer in a window: warning (the paper's own minimum, p. 8)
   double disagreement_factor = 2;                ///< warn if |zeta - zeta_alt| > this * combined uncertainty
   /// Warn if the extrema frequency and the spectral peak differ by more than this fraction of the spectrum's
@@ -93,14 +96,41 @@ struct DampingMode {
   double zeta_aero_std = 0;            ///< sqrt(std_v^2 + std_tot^2)
   double zeta_aero_alt = 0;            ///< matrix pencil: zeta_alt(flow) - zeta_alt(vacuum)
   double zeta_aero_alt_std = 0;
+  /// The third estimator (interface_work.hpp): zeta_a from the energy the air takes, flow run alone; NaN when the
+  /// flow history has no interface columns or the estimate failed (DampingReport::interface_work.note says why).
+  double zeta_aero_iw = std::numeric_limits<double>::quiet_NaN();
+  double zeta_aero_iw_std = std::numeric_limits<double>::quiet_NaN();
+  /// Scaled to the paper's blade (issue 12): at equal impulse and equal aerodynamic damping force, zeta scales as
+  /// 1/(modal mass), and the modal mass as 1/A (A = impulse/(m omega), zeta = c/(2 m omega) = c A/(2 impulse)). So
+  /// zeta on the paper's blade = zeta_ours * A_paper / A_ours, A_ours the flow run's first-pass A at the paper's
+  /// 5 N impulse (A * 5 N / impulse_force_n). NaN when the impulse force or the mode's paper A is unknown.
+  double paper_amplitude = std::numeric_limits<double>::quiet_NaN();             ///< [m]
+  double amplitude_at_paper_impulse = std::numeric_limits<double>::quiet_NaN();  ///< A_ours [m]
+  double mass_scale = std::numeric_limits<double>::quiet_NaN();                  ///< A_paper / A_ours
+  double zeta_aero_scaled = std::numeric_limits<double>::quiet_NaN();
+  double zeta_aero_alt_scaled = std::numeric_limits<double>::quiet_NaN();
+  double zeta_aero_iw_scaled = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> warnings;
 };
 
 struct DampingReport {
   ModesReport vacuum, flow;
   std::vector<DampingMode> modes;      ///< matched by frequency order, sorted by frequency
+  InterfaceWorkEstimate interface_work;///< the flow run's third estimate (per mode in modes[].zeta_aero_iw)
+  double impulse_force_n = std::numeric_limits<double>::quiet_NaN();         ///< flow run's, NaN if unknown
+  double vacuum_impulse_force_n = std::numeric_limits<double>::quiet_NaN();  ///< vacuum run's, NaN if unknown
+  std::vector<std::string> notes;      ///< how the scaled zeta_a was obtained or why it is missing
   std::vector<std::string> warnings;
 };
+
+/// The paper's impulse force amplitude (p. 6: f = 5 N) and tip amplitudes A of Table 4 (first row, cm -> m).
+inline constexpr double kPaperImpulseForceN = 5.0;
+inline constexpr double kPaperAmplitudeBendingM = 0.0383e-2;
+inline constexpr double kPaperAmplitudeTorsionM = 0.0129e-2;
+
+/// A run's impulse force [N]: the history's `# impulse_force_n:` metadata, else run.json's parameters.impulse.force_n
+/// beside the history; NaN when neither is there (or not a finite number).
+double impulse_force_of(const Series& series);
 
 /// The two-pass damping of the paper (p. 8) for every mode found in both runs. A vacuum mode is matched by the flow
 /// mode whose spectral peak lies in its band; an unmatched mode is a warning, or an AnalysisError if it is named.

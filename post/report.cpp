@@ -120,6 +120,34 @@ std::string table4_markdown(const DampingReport& r) {
       [](const DampingMode& m) { return num(m.vacuum.alt.zeta, 4) + " / " + num(m.flow.alt.zeta, 4); });
   row("matrix pencil zeta_a",
       [](const DampingMode& m) { return num(m.zeta_aero_alt, 4) + " +- " + num(m.zeta_aero_alt_std, 2); });
+  row("interface work zeta_a (flow run alone)",
+      [](const DampingMode& m) { return num(m.zeta_aero_iw, 4) + " +- " + num(m.zeta_aero_iw_std, 2); });
+  const auto iw_mode = [&](const DampingMode& m) -> const InterfaceWorkMode* {
+    for (const auto& k : r.interface_work.modes)
+      if (k.name == m.flow.name) return &k;
+    return nullptr;
+  };
+  if (r.interface_work.available)
+    row("interface work: E_k at window start / lost to the air in it [J]", [&](const DampingMode& m) {
+      const auto* k = iw_mode(m);
+      return k ? num(k->energy_start, 3) + " / " + num(k->energy_lost, 3) : std::string("n/a");
+    });
+  row("A_ours at the paper's 5 N / A_paper [cm]", [](const DampingMode& m) {
+    return num(m.amplitude_at_paper_impulse * 100, 4) + " / " + num(m.paper_amplitude * 100, 4);
+  });
+  row("zeta_a x A_paper/A_ours: envelope / pencil / interface work", [](const DampingMode& m) {
+    return num(m.zeta_aero_scaled, 4) + " / " + num(m.zeta_aero_alt_scaled, 4) + " / " + num(m.zeta_aero_iw_scaled, 4);
+  });
+  out << "\nInterface work: " << (r.interface_work.note.empty() ? "n/a" : r.interface_work.note);
+  if (r.interface_work.available)
+    out << "; smoothed work change " << num(r.interface_work.work_change, 4) << " J, energy fit rms "
+        << num(100 * r.interface_work.energy_fit_rms, 3) << " %, work fit rms " << num(100 * r.interface_work.work_fit_rms, 3)
+        << " %";
+  out << "\n";
+  if (!r.notes.empty()) {
+    out << "\nNotes:\n";
+    for (const auto& n : r.notes) out << "- " << n << "\n";
+  }
   std::vector<std::string> warnings = r.vacuum.warnings;
   for (auto& w : warnings) w = "vacuum: " + w;
   for (const auto& w : r.flow.warnings) warnings.push_back("flow: " + w);
@@ -184,6 +212,13 @@ nlohmann::json modes_json(const ModesReport& r) {
 nlohmann::json damping_json(const DampingReport& r) {
   nlohmann::json modes = nlohmann::json::array();
   for (const auto& m : r.modes) {
+    nlohmann::json iw = nullptr;
+    for (const auto& k : r.interface_work.modes)
+      if (k.name == m.flow.name)
+        iw = {{"zeta", k.zeta}, {"zeta_uncertainty", finite(k.zeta_std)}, {"zeta_lsq_uncertainty", finite(k.zeta_lsq_std)},
+              {"zeta_subwindow_spread", finite(k.zeta_spread)}, {"omega_rad_s", k.omega}, {"beta_j_per_m2", k.beta},
+              {"energy_start_j", k.energy_start}, {"energy_integral_j", k.energy_integral},
+              {"energy_lost_j", k.energy_lost}};
     // The common keys describe the answer of the pair: zeta is the paper's zeta_a, frequency the vacuum run's.
     modes.push_back({
         {"name", m.name},
@@ -209,11 +244,37 @@ nlohmann::json damping_json(const DampingReport& r) {
         {"zeta_aero_alt_uncertainty", finite(m.zeta_aero_alt_std)},
         {"zeta_vacuum_alt", finite(m.vacuum.alt.zeta)},
         {"zeta_flow_alt", finite(m.flow.alt.zeta)},
+        {"zeta_aero_interface_work", finite(m.zeta_aero_iw)},
+        {"zeta_aero_interface_work_uncertainty", finite(m.zeta_aero_iw_std)},
+        {"interface_work", iw},
+        {"paper_amplitude_m", finite(m.paper_amplitude)},
+        {"amplitude_at_paper_impulse_m", finite(m.amplitude_at_paper_impulse)},
+        {"mass_scale", finite(m.mass_scale)},
+        {"zeta_aero_scaled", finite(m.zeta_aero_scaled)},
+        {"zeta_aero_alt_scaled", finite(m.zeta_aero_alt_scaled)},
+        {"zeta_aero_interface_work_scaled", finite(m.zeta_aero_iw_scaled)},
         {"first_pass", {{"vacuum", mode_json(m.vacuum)}, {"flow", mode_json(m.flow)}}},
         {"warnings", m.warnings},
     });
   }
-  return {{"vacuum", r.vacuum.source}, {"flow", r.flow.source}, {"modes", modes}, {"warnings", r.warnings}};
+  const auto& w = r.interface_work;
+  nlohmann::json interface_work = {{"available", w.available}, {"note", w.note}, {"warnings", w.warnings}};
+  if (w.available) {
+    interface_work["window_s"] = window_json({w.window_begin, w.window_end});
+    interface_work["energy_columns"] = w.energy_columns;
+    interface_work["static_energy_j"] = w.static_energy;
+    interface_work["work_change_j"] = w.work_change;
+    interface_work["energy_fit_rms"] = finite(w.energy_fit_rms);
+    interface_work["work_fit_rms"] = finite(w.work_fit_rms);
+  }
+  return {{"vacuum", r.vacuum.source},
+          {"flow", r.flow.source},
+          {"modes", modes},
+          {"interface_work", interface_work},
+          {"impulse_force_n", finite(r.impulse_force_n)},
+          {"vacuum_impulse_force_n", finite(r.vacuum_impulse_force_n)},
+          {"notes", r.notes},
+          {"warnings", r.warnings}};
 }
 
 nlohmann::json compare_json(const CompareReport& r) {

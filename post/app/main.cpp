@@ -66,6 +66,7 @@ struct AnalysisArgs {
   std::string column = "tip_le_normal", names;
   std::vector<std::string> windows, frequency_windows;
   std::string json;
+  std::string iw_energy = "kinetic";
   PeakOptions peaks;
 
   void add_to(CLI::App* app) {
@@ -82,6 +83,11 @@ struct AnalysisArgs {
     app->add_option("--max-modes", peaks.max_modes,
                     "analyse only the N lowest significant modes (0: all); a failure on any of them is an error")
         ->check(CLI::NonNegativeNumber);
+    app->add_option("--iw-energy", iw_energy,
+                    "damping: the vibration energy the interface-work estimate fits the modes to: 'kinetic' (2 x "
+                    "kinetic) or 'kinetic+strain' (less the first sample)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"kinetic", "kinetic+strain"}));
     app->add_option("--min-peak", peaks.min_relative_to_strongest,
                     "significance: a peak's PSD relative to the strongest peak (0 keeps every peak)")
         ->capture_default_str()
@@ -97,6 +103,8 @@ struct AnalysisArgs {
       throw InputError("--fmax " + std::to_string(peaks.max_frequency_hz) + " must exceed --fmin " +
                        std::to_string(peaks.min_frequency_hz));
     o.peaks = peaks;
+    o.interface_work.energy =
+        iw_energy == "kinetic+strain" ? VibrationEnergy::kinetic_plus_strain : VibrationEnergy::twice_kinetic;
     return o;
   }
 };

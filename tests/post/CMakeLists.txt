@@ -3,7 +3,8 @@
 set(TAMALE_TEST_LIBS tamale::post)
 tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit.cpp test_compare.cpp test_riemann.cpp
   test_line_csv.cpp)
-tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp)
+tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp
+  test_interface_work.cpp)
 target_compile_definitions(tamale_post_verification PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(tamale_post_make_reference make_reference.cpp)

@@ -94,3 +94,19 @@ TEST(Damping, WarnsBelowFifteenExtrema) {
   for (const auto& w : r.modes[0].warnings) warned |= w.find("extrema in the fit window") != std::string::npos;
   EXPECT_TRUE(warned);
 }
+
+TEST(Damping, WindowForBendingWithoutNamesGoesToModeOneAndUnusedWindowsAreWarned) {
+  const auto sig = synthetic::two_mode_signal(0.002, 0.02, 5);
+  AnalysisOptions options;  // no --names: the modes are mode1, mode2
+  options.fit_windows["bending"] = {0.002, 0.006};
+  options.fit_windows["torsion"] = {0.001, 0.004};
+  options.fit_windows["bogus"] = {0.001, 0.002};
+  const auto r = analyse_modes(sig.series(), options);
+  ASSERT_EQ(r.modes.size(), 2U);
+  EXPECT_DOUBLE_EQ(r.modes[0].fit_window.begin, 0.002);
+  EXPECT_DOUBLE_EQ(r.modes[0].fit_window.end, 0.006);
+  EXPECT_DOUBLE_EQ(r.modes[1].fit_window.begin, 0.001);
+  std::size_t unused = 0;
+  for (const auto& w : r.warnings) unused += w.find("matches no mode") != std::string::npos;
+  EXPECT_EQ(unused, 1U);  // bogus only
+}
