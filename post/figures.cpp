@@ -394,7 +394,7 @@ r::Image draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const 
     env.label = who + " fit " + zeta_name + " = " + fmt("%.4g", fit.zeta);
     env.style = r::LineStyle::dotted;
     env.line_width = 3.2;
-    env.color = r::series_color(color + 2);
+    env.color = r::series_color(color);  // the run's colour, dotted: which envelope belongs to which run
     const double t_end = run_rep.t.back();
     for (int sign : {1, -1}) {
       for (int i = 0; i <= 400; ++i) {
@@ -420,6 +420,42 @@ r::Image draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const 
       if (std::isfinite(y)) top = std::max(top, std::abs(y));
   p.y.min = -top * 1.15;
   p.y.max = top * 2.1;
+  return r::render_plot(p).image;
+}
+
+// Beside Figs. 7-13: the interface-work estimate's two fits on its window, the blade's smoothed vibration energy
+// against sum_k beta_k env_k^2, and the energy the air took (-smoothed interface work change) against
+// sum_k zeta_a,k X_k (interface_work.cpp).
+r::Image draw_interface_work(const Writer& w, const DampingReport& rep, const std::string& title) {
+  const InterfaceWorkEstimate& iw = rep.interface_work;
+  r::PlotSpec p = w.plot();
+  p.title = title;
+  p.x.label = "time [ms]";
+  p.y.label = "energy [µJ]";
+  std::vector<double> tms;
+  ms_axis(iw.t, tms);
+  const auto micro = [](const std::vector<double>& v, double sign) { return scaled(v, sign * 1e6); };
+  std::string zetas;
+  for (const auto& m : iw.modes) zetas += (zetas.empty() ? "" : ", ") + m.name + " ζ_a = " + fmt("%.4g", m.zeta);
+  const std::string what = iw.static_energy != 0 ? "smoothed " + iw.energy_columns + " − first sample"
+                                                  : "smoothed " + iw.energy_columns;
+  p.series.push_back({"blade vibration energy (" + what + ")", tms, micro(iw.energy, 1),
+                      r::series_color(0), r::LineStyle::solid, 2.4});
+  p.series.push_back({"Σ β_k env_k² (filtered modes)", tms, micro(iw.energy_model, 1), r::series_color(2),
+                      r::LineStyle::dashed, 2.4});
+  p.series.push_back({"energy taken by the air (−ΔW, smoothed)", tms, micro(iw.work, -1), r::series_color(1),
+                      r::LineStyle::solid, 2.4});
+  p.series.push_back({"fit Σ ζ_a,k ∫2ω_k E_k dt: " + zetas, tms, micro(iw.work_model, -1), r::series_color(3),
+                      r::LineStyle::dashed, 2.4});
+  double top = 0, bottom = 0;
+  for (const auto& s : p.series)
+    for (double y : s.y)
+      if (std::isfinite(y)) {
+        top = std::max(top, y);
+        bottom = std::min(bottom, y);
+      }
+  p.y.min = bottom - 0.05 * (top - bottom);
+  p.y.max = top + 0.6 * (top - bottom);  // room for the legend
   return r::render_plot(p).image;
 }
 
@@ -627,7 +663,7 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     const int repeat = seen[fl->impulse]++;
     const std::string imp = fl->impulse;
     int before_no = 0, after_no = 0;
-    if (imp == "bending") after_no = 7;
+    if (imp == "bending") { before_no = 7; after_no = 7; }  // the paper's Fig. 7 holds both; ours are two files
     else if (imp == "torsion") { before_no = 8; after_no = 9; }
     else { before_no = repeat == 0 ? 10 : 12; after_no = repeat == 0 ? 11 : 13; }
     const std::string suffix = repeat > 0 && imp != "both" ? "_" + std::to_string(repeat + 1) : "";
@@ -663,6 +699,15 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
                                (imp == "bending" ? "_envelope_fit" : "_filtered") + ".png";
       w.figure(file, cap, fl->case_hash,
                [&] { return draw_pair_mode(w, *vac, *fl, d, k, u, cap.substr(0, cap.find(" (cf."))); });
+    }
+    if (analysed().interface_work.available) {
+      const std::string cap = "Energy the air takes from the blade, " + impulse_text(imp) + extra +
+                              ": interface work against the filtered modes' energy (third ζ_a estimate, beside " +
+                              (before_no == after_no ? "Fig. " + std::to_string(after_no)
+                                                     : "Figs. " + std::to_string(before_no) + "-" +
+                                                           std::to_string(after_no)) + ")";
+      w.figure("fig_interface_work_" + tag + ".png", cap, fl->case_hash,
+               [&] { return draw_interface_work(w, analysed(), "Energy taken by the air, " + impulse_text(imp) + extra); });
     }
   }
 
