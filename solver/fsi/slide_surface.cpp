@@ -100,6 +100,13 @@ struct SlideSurface::Impl {
   std::vector<double> g, lambda;
   std::vector<std::vector<std::pair<std::size_t, double>>> node_rows;  ///< per local node: (row, coefficient)
   std::vector<Eigen::Triplet<double>> triplets;
+  // K and its factorisation kept across steps: the ordering (COLAMD) and the symbolic analysis are redone only when the
+  // pattern changes (a slave tracked onto another face), so a step costs one numeric factorisation, no set-up.
+  Eigen::SparseMatrix<double> kmat;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  std::vector<int> pattern_outer, pattern_inner;
+  bool analysed = false;
+  Eigen::VectorXd rhs, sol;
   double work_master = 0, work_slave = 0, impulse_norm = 0;
   std::array<double, 3> impulse_sum{0, 0, 0};
   std::vector<double> packed;
@@ -352,17 +359,28 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
       kd[r] = -m.g[r] / kd[r];
     }
   } else {
-    Eigen::SparseMatrix<double> k(static_cast<int>(nr), static_cast<int>(nr));
+    Eigen::SparseMatrix<double>& k = m.kmat;
+    k.resize(static_cast<int>(nr), static_cast<int>(nr));
     k.setFromTriplets(m.triplets.begin(), m.triplets.end());
     k.makeCompressed();
-    Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
-    lu.analyzePattern(k);
-    lu.factorize(k);
-    if (lu.info() != Eigen::Success) return false;
-    Eigen::Map<const Eigen::VectorXd> gv(m.g.data(), static_cast<Eigen::Index>(nr));
-    const Eigen::VectorXd sol = lu.solve(-gv);
-    if (lu.info() != Eigen::Success) return false;
-    for (std::size_t r = 0; r < nr; ++r) m.lambda[r] = sol[static_cast<Eigen::Index>(r)];
+    const int cols = static_cast<int>(k.cols()), nnz = static_cast<int>(k.nonZeros());
+    const bool same = m.analysed && m.pattern_outer.size() == static_cast<std::size_t>(cols) + 1 &&
+                      m.pattern_inner.size() == static_cast<std::size_t>(nnz) &&
+                      std::equal(m.pattern_outer.begin(), m.pattern_outer.end(), k.outerIndexPtr()) &&
+                      std::equal(m.pattern_inner.begin(), m.pattern_inner.end(), k.innerIndexPtr());
+    if (!same) {
+      m.lu.analyzePattern(k);
+      m.pattern_outer.assign(k.outerIndexPtr(), k.outerIndexPtr() + cols + 1);
+      m.pattern_inner.assign(k.innerIndexPtr(), k.innerIndexPtr() + nnz);
+      m.analysed = true;
+    }
+    m.lu.factorize(k);
+    if (m.lu.info() != Eigen::Success) return false;
+    m.rhs.resize(static_cast<Eigen::Index>(nr));
+    for (std::size_t r = 0; r < nr; ++r) m.rhs[static_cast<Eigen::Index>(r)] = -m.g[r];
+    m.sol = m.lu.solve(m.rhs);
+    if (m.lu.info() != Eigen::Success) return false;
+    for (std::size_t r = 0; r < nr; ++r) m.lambda[r] = m.sol[static_cast<Eigen::Index>(r)];
   }
   // Impulses p_k = Σ_r c_rk λ_r n_r, velocities u += B p, and their work.
   m.work_master = m.work_slave = m.impulse_norm = 0.0;
