@@ -263,7 +263,7 @@ RestartSeed restart_seed(const fs::path& dir) {
   spit(s.case_file, kTinyFlow);
   CaseReader r(s.case_file.string(), {"time.end_s=2e-6"});
   StudyConfig c = read_config(r);
-  FlowConfig f = read_flow_config(r);
+  FlowConfig f = read_flow_config(r, c);
   r.finish();
   FlowStudy study(c, f, {s.case_file.string(), r.sha256(), {}, r.resolved()}, true);
   const fs::path run = dir / "seed_run";
@@ -359,15 +359,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> keys;
   {
     CaseReader r;
-    read_config(r);
-    read_flow_config(r);
+    read_flow_config(r, read_config(r));
     for (const auto& d : r.docs()) keys.push_back(d.key);
     keys.push_back("output.line.0.count");
   }
   // The restart path needs the tiny box's configuration (restart.file then points at the mutated file).
   CaseReader tiny_reader(restart.case_file.string(), {});
   const StudyConfig tiny_study = read_config(tiny_reader);
-  const FlowConfig tiny_flow = read_flow_config(tiny_reader);
+  const FlowConfig tiny_flow = read_flow_config(tiny_reader, tiny_study);
   tiny_reader.finish();
   const std::int64_t tiny_nodes = 5 * 2 * 2, tiny_elements = 4;
 
@@ -403,8 +402,7 @@ int main(int argc, char** argv) {
         spit(case_file, text);
         file = case_file.string();
         CaseReader r(file, {});
-        read_config(r);
-        read_flow_config(r);
+        read_flow_config(r, read_config(r));
         r.finish();
       } else if (t == "set") {
         std::vector<std::string> sets;
@@ -422,8 +420,7 @@ int main(int argc, char** argv) {
         spit(keep / "input.sets", all);
         file = "--set";
         CaseReader r(case_file.string(), sets);
-        read_config(r);
-        read_flow_config(r);
+        read_flow_config(r, read_config(r));
         r.finish();
       } else if (t == "vtu") {
         std::string bytes = vtus[mut.below(vtus.size())];
