@@ -51,6 +51,7 @@ target_sources(tamale_solver PRIVATE core/omp_runtime.cpp)
 target_sources(tamale_solver PRIVATE fsi/slide_surface.cpp)
 target_sources(tamale_solver PRIVATE fsi/reference_motion.cpp mesh/column_generator.cpp)
 target_sources(tamale_solver PRIVATE core/state_io.cpp)  # issue 11: the numerics save their state without io/
+target_sources(tamale_solver PRIVATE lagrange/subcycle.cpp)  # issue 14: structural subcycling of the coupled model
 
 # issue 13: modal analysis about the steady rotating state and the `tamale modal` command (Spectra on Eigen)
 add_library(tamale_modal modal/modal.cpp modal/modal_command.cpp)

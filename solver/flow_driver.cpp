@@ -237,6 +237,7 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
   if (coupled_) {
     // Slaves start with the normal velocity of their master surface (a momentum-conserving projection), so that the
     // first step does not close a gap velocity against the static pressure load.
+    solver_->set_subcycling(flow_.subcycle && !flow_.lock_blade, study_.time.cfl);  // issue 14: time.subcycle
     solver_->apply_constraints_to_initial_velocities();
     energy_.initial = coupled_total_energy();
   }
@@ -338,7 +339,12 @@ std::pair<bool, double> FlowStudy::march(RunOutputs& o, Progress& progress, cons
     }
     // The impulse of eqs. (20)-(21) on a coupled blade, over [0, impulse.duration_s] (time/impulse.hpp).
     const double load = coupled_ ? impulse_weight(L.t, L.dt_prev, dt, study_.impulse.duration_s) : 0.0;
-    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, load)) fail_step(o, progress);
+    // Subcycled (issue 14): each of the blade's substeps weighs the impulse over its own kick interval.
+    const LagrangeSolver::SubstepLoad substep_load = [&](double offset, double h_prev, double h) {
+      return impulse_weight(L.t + offset, h_prev, h, study_.impulse.duration_s);
+    };
+    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, load, coupled_ ? &substep_load : nullptr))
+      fail_step(o, progress);
     account_step(dt);
     L.t += dt;
     L.dt_prev = dt;
@@ -842,6 +848,8 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
         {"slide_surface", {{"rows", slide_->rows()}, {"slaves", slide_->slave_nodes().size()},
                            {"masters", slide_->master_nodes().size()}, {"tolerance_m", flow_.fsi_tolerance}}},
         {"blade_locked", flow_.lock_blade},
+        {"subcycle", sv.subcycling()},
+        {"substeps", sv.last_substeps()},
         {"stable_dt_solid_s", sv.stable_dt(Medium::Solid)},
         {"stable_dt_gas_s", sv.stable_dt(Medium::Gas)},
         {"energy_J", {{"solid_kinetic", sv.kinetic_energy(Medium::Solid)}, {"solid_strain", sv.strain_energy()},

@@ -34,6 +34,9 @@ class NodeConstraint {
   virtual void apply_position(ConstraintStep& step) = 0;
   /// Work of the constraint's impulses in the last velocity phase on each medium [J] (0 for workless constraints).
   virtual double last_work(Medium) const noexcept { return 0.0; }
+  /// The nodes of the other medium that this constraint ties to the solid (the slide surface's slaves; nullptr: none
+  /// named). Structural subcycling moves them on the solid's substeps (lagrange/subcycle.cpp).
+  virtual const std::vector<Index>* tied_nodes() const noexcept { return nullptr; }
   /// Restart: the constraint's evolving state packed into one array (nullptr: none), and its unpacking after a load.
   virtual std::vector<double>* restart_state() { return nullptr; }
   virtual void restart_loaded() {}

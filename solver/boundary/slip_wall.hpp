@@ -3,6 +3,7 @@
 // node's current position, the node projected back onto the radius after the position update). A node on several
 // walls (an edge) loses the velocity along every wall normal.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -149,6 +150,20 @@ class SlipWalls {
         r[3 * i + j] = s;
       }
     return true;
+  }
+  /// The walls of the listed nodes only, in the listed order (nodes not in this set left out): structural subcycling moves
+  /// the blade's slave nodes on the solid's substeps (lagrange/subcycle.cpp).
+  SlipWalls restricted_to(const std::vector<Index>& nodes) const {
+    SlipWalls w;
+    for (Index n : nodes) {
+      const auto it = index_.find(n);
+      if (it == index_.end()) continue;  // a node removed from its walls stays listed, as in this set
+      const std::size_t k = it->second, j = w.entry(n);
+      w.planes_[j] = planes_[k];
+      std::copy(normals_.begin() + 9 * k, normals_.begin() + 9 * k + 9, w.normals_.begin() + 9 * j);
+      w.radius_[j] = radius_[k];
+    }
+    return w;
   }
   /// Removes a node from every wall (the air nodes on the blade tip, which follow the blade instead, p. 6).
   void remove(Index node) {

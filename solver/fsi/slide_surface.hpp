@@ -77,6 +77,7 @@ class SlideSurface final : public NodeConstraint {
     project_positions(step.next.x.data(), step.next.y.data(), step.next.z.data());
   }
   double last_work(Medium m) const noexcept override { return m == Medium::Solid ? last_master_work() : last_slave_work(); }
+  const std::vector<Index>* tied_nodes() const noexcept override { return &slave_nodes(); }
   /// The points of the slaves' rows at the start (their ALE reference: the air mesh follows the blade).
   const std::vector<SlidePoint>& initial_points() const;
   const std::vector<SlidePoint>& points() const;

@@ -188,6 +188,10 @@ FlowConfig read_flow_config(CaseReader& r, const StudyConfig& study) {
   c.cfl_ramp_s = r.number("time.cfl_ramp_s", 0.0, 0, inf, "s",
                           "flow: the CFL factor rises linearly from time.cfl_start to time.cfl over this long (0: no ramp)");
   c.cfl_start = r.number("time.cfl_start", 0.5, 1e-6, 10, "", "flow: the CFL factor at t = 0 when time.cfl_ramp_s > 0");
+  c.subcycle = r.boolean("time.subcycle", true,
+                         "coupled runs (fsi.enabled, column): the solid takes n = ceil(air step / its own stable step) "
+                         "substeps per air step, the interface exchanging energy and normal momentum exactly (issue "
+                         "14); false: the paper's one common step, the smaller medium's");
   c.dt_min_ratio = r.number("time.dt_min_ratio", 0.0, 0, 1, "",
                             "flow: stop the run as failed, with its last good state, when the stable time step falls "
                             "below this fraction of the first step's (0: never)");

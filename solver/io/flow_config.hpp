@@ -88,6 +88,8 @@ struct FlowConfig {
   /// fraction of the run's first one (0: never). A flow that blows up without inverting an element (a growing hot
   /// spot) shows itself so: on the passage the stable step fell tenfold within 0.1 ms before the numbers lost meaning.
   double dt_min_ratio = 0;
+  /// time.subcycle (issue 14): a coupled model's solid on its own substeps inside the air's step (lagrange/subcycle.cpp).
+  bool subcycle = true;
   double steady_window_s = 1e-3;   ///< time.steady_window_s: how long the steadiness must have held [s]
   double average_window_s = 1e-3;  ///< output.average_window_s: run.json time_average over the run's last this long [s]
 };

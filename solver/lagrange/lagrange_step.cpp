@@ -181,7 +181,10 @@ void LagrangeSolver::apply_constraints_to_positions() {
 
 // One time step (paper p. 3, "Marching Forward in Time"): the Lagrange calculation for every element, then, for the
 // gas, the relaxation of the mesh and the advection, and the forces of the next level on the final mesh.
-bool LagrangeSolver::advance(double dt_half, double dt, double load) {
+bool LagrangeSolver::advance(double dt_half, double dt, double load) { return advance(dt_half, dt, load, nullptr); }
+
+bool LagrangeSolver::advance(double dt_half, double dt, double load, const SubstepLoad* substep_load) {
+  if (subcycle_) return advance_subcycled(dt_half, dt, load, substep_load);  // issue 14: lagrange/subcycle.cpp
   dt_half_ = dt_half;
   failed_constraint_ = nullptr;
   advance_velocities(dt_half, load);             // eqs. (16)-(17), Coriolis time-centred (eq. 13)

@@ -11,6 +11,7 @@
 #include "solver/ale/advect.hpp"
 #include "solver/boundary/inflow_outflow.hpp"
 #include "solver/boundary/node_constraint.hpp"
+#include "solver/boundary/slip_wall.hpp"
 #include "solver/lagrange/fields.hpp"
 #include "solver/lagrange/gas_block.hpp"
 #include "solver/lagrange/solid_block.hpp"
@@ -65,9 +66,23 @@ class LagrangeSolver {
   /// Returns false, leaving the state at t^n in `cur`, when an element inverts or a value is non-finite;
   /// failed_element() names it.
   bool advance(double dt_half, double dt, double load);
+  /// The external load's weight on a substep whose kick spans [t^n + t_offset − ½dt_prev, t^n + t_offset + ½dt]
+  /// (time/impulse.hpp's impulse_weight with t = t^n + t_offset); without it a subcycled step holds `load`.
+  using SubstepLoad = std::function<double(double t_offset, double dt_prev, double dt)>;
+  /// As above; with subcycling on, `substep_load` (may be null) weighs the load on each of the solid's substeps.
+  bool advance(double dt_half, double dt, double load, const SubstepLoad* substep_load);
+
+  /// Structural subcycling (issue 14, lagrange/subcycle.cpp): the gas takes the step the caller gives (stable_dt()
+  /// is then the gas's), the solid and the nodes tied to it by the constraints (the slide surface's slaves) take
+  /// n = ceil(Δt / (solid_cfl · stable_dt(Solid))) equal substeps inside it. Off (the default): the paper's one
+  /// common step, unchanged. Throws InputError when a tied node is also on a periodic, inflow or outflow boundary.
+  void set_subcycling(bool on, double solid_cfl);
+  bool subcycling() const { return subcycle_; }
+  /// Substeps of the solid in the last step (1 without subcycling).
+  int last_substeps() const { return last_substeps_; }
 
   /// Stable Δt at the current level (minimum over elements, before the CFL factor) [s].
-  double stable_dt() const { return stable_dt_; }
+  double stable_dt() const { return subcycle_ ? stable_dt_of_[1] : stable_dt_; }
   /// Stable Δt of one medium's elements (infinity when it has none) [s].
   double stable_dt(Medium m) const { return stable_dt_of_[static_cast<int>(m)]; }
   /// Medium of each node and element (a node belongs to the medium of its elements: the media share no node).
@@ -180,6 +195,31 @@ class LagrangeSolver {
   /// Forces and stable Δt of the current level recomputed from the current state (prestress, stop_motion(Medium)).
   void recompute_level_forces();
   void apply_constraints_to_positions();
+
+  // Structural subcycling (lagrange/subcycle.cpp).
+  bool advance_subcycled(double dt_half, double dt, double load, const SubstepLoad* substep_load);
+  /// Eq. (18) and the work sums for the nodes outside the solid's partition (the gas but its tied nodes).
+  void advance_gas_positions(double dt_half, double dt, double load);
+  /// One substep of the partition (eqs. 16-19 on the solid and the tied nodes; solid elements updated).
+  bool solid_substep(double h_kick, double h, double load, const ElementState* in, ElementState* out, double (&ke)[2]);
+  bool reduce_solid_dt_limits();
+  bool subcycle_ = false;
+  double solid_cfl_ = 0.9;
+  int last_substeps_ = 1;
+  double dt_sub_prev_ = 0;                 ///< the last substep Δt_s (state: the next step's first kick spans ½(Δt_s⁻ + Δt_s))
+  std::vector<Index> part_nodes_;          ///< the solid's nodes and the tied nodes, ascending
+  std::vector<Index> tied_;                ///< the tied (gas) nodes, ascending
+  std::vector<std::uint8_t> in_part_;      ///< per node: 1 in part_nodes_
+  std::vector<Index> tied_slot_;           ///< per node: its index in tied_ (−1 none)
+  std::vector<Index> solid_elements_;      ///< every solid block's elements
+  SlipWalls tied_slip_;                    ///< the walls of the tied nodes only (hub nodes on the blade)
+  std::vector<double> tfx_, tfy_, tfz_, thx_, thy_, thz_;  ///< tied nodes: the gas's level-n forces, held
+  std::vector<double> tx0_, ty0_, tz0_;    ///< tied nodes: x^n (the gas element update reads it)
+  std::vector<double> tux_, tuy_, tuz_;    ///< tied nodes: Σ_k h_k ū_k over the substeps
+  std::vector<double> tvx_, tvy_, tvz_;    ///< tied nodes: the velocity after the last substep
+  std::vector<double> bkx_, bky_, bkz_, bkvx_, bkvy_, bkvz_;  ///< part_nodes_' level n (restored by a failed step)
+  std::vector<double> bk_elems_;           ///< 20 per solid element: its level-n state (restored by a failed step)
+  std::vector<std::array<double, 12>> sub_scratch_;
 };
 
 }  // namespace tamale

@@ -74,6 +74,12 @@ void LagrangeSolver::visit_state(Self& s, IO&& io) {
   io("boundary.open_load.x", s.olx_, true);                     // the open faces' load in F^n (work accounting)
   io("boundary.open_load.y", s.oly_, true);
   io("boundary.open_load.z", s.olz_, true);
+  if (s.subcycle_) {  // issue 14: the substep the next step's first kick spans, the stable steps that size it
+    io("subcycle.dt_sub_prev", s.dt_sub_prev_, false);
+    io("subcycle.substeps", s.last_substeps_, false);
+    io("subcycle.stable_dt_solid", s.stable_dt_of_[0], false);
+    io("subcycle.stable_dt_gas", s.stable_dt_of_[1], false);
+  }
   for (std::size_t k = 0; k < s.constraints_.size(); ++k)       // the slide surface's tracked points
     if (std::vector<double>* c = s.constraints_[k]->restart_state())
       io("constraint." + std::to_string(k) + "." + std::string(s.constraints_[k]->name()), *c, true);
