@@ -31,7 +31,7 @@ void PassageSpec::validate() const {
   if (upstream_elements < 1 || downstream_elements < 1) err << "at least one element upstream and downstream; ";
   if (suction_elements < 1 || pressure_elements < 1) err << "at least one element pitchwise on each side of the blade; ";
   if (refine < 1 || refine > 64) err << "passage.refine must be 1 … 64; ";
-  if (edge_refine < 0 || edge_refine > 64) err << "passage.edge_refine must be 0 … 64; ";
+  if (edge_cells < 0 || edge_cells > 1024) err << "passage.edge_cells must be 0 … 1024; ";
   if (!err.str().empty()) throw InputError("passage mesh: " + err.str());
 }
 
@@ -94,8 +94,8 @@ HexMesh generate_passage(const BladeConfig& bc, const MeshConfig& mc, const Pass
   };
 
   const int f = ps.refine;
-  const int fe = ps.edge_refine == 0 ? f : ps.edge_refine;  // cells across the blunt edges per blade thickness element
-  const int NS = ns * f, NC = nc * f, NT = nt * fe, NU = ps.upstream_elements * f, ND = ps.downstream_elements * f;
+  const int NT = ps.edge_cells > 0 ? ps.edge_cells : f == 1 ? nt : 1;  // cells across the blunt edges
+  const int NS = ns * f, NC = nc * f, NU = ps.upstream_elements * f, ND = ps.downstream_elements * f;
   const int NL = ps.suction_elements * f, NH = ps.pressure_elements * f;
   const int NJ = NU + NC + ND, NK = NL + NT + NH;
   const int JL = NU, JT = NU + NC, KS = NL, KP = NL + NT;  // leading/trailing-edge lines, suction/pressure rows
@@ -132,7 +132,7 @@ HexMesh generate_passage(const BladeConfig& bc, const MeshConfig& mc, const Pass
       at(J, KP) = p;
       for (int K = KP + 1; K <= NK; ++K) at(J, K) = blend(p, hi, static_cast<double>(K - KP) / NH);
       if (J == JL || J == JT)  // the blunt edge's face, suction → pressure side
-        for (int K = KS + 1; K < KP; ++K) at(J, K) = on_blade(blade_point(ai, aj, nt - static_cast<double>(K - KS) / fe));
+        for (int K = KS + 1; K < KP; ++K) at(J, K) = on_blade(blade_point(ai, aj, nt - static_cast<double>(nt * (K - KS)) / NT));
     }
     // Upstream and downstream: cubic Hermite curves from each edge-line node to the inflow/outflow plane, where the
     // nodes are spread evenly over the pitch. They leave the edge along the mid-thickness line's first (last) chord

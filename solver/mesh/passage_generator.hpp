@@ -13,7 +13,7 @@ namespace tamale {
 /// The fluid around the blade, an H-type grid in every span section (axial z, pitchwise θ) with the blade as a hole.
 /// Counts are per blade mesh; `refine` multiplies every fluid count, the chordwise and spanwise division of the blade
 /// interface included (fluid nodes then lie inside the blade's bilinear faces), but not the division across the blunt
-/// edges, which `edge_refine` sets.
+/// edges, which `edge_cells` sets.
 struct PassageSpec {
   int blades = 18;                                   ///< N: pitch 2π/N
   double upstream = 0.012, downstream = 0.012;       ///< inflow plane below the lowest blade z, outflow above the highest [m]
@@ -23,12 +23,13 @@ struct PassageSpec {
   /// Pitchwise spacing up- and downstream of the edges: false, the edge's spacing blends into the plane's with the
   /// cubic Hermite weight; true, with (1 − t)⁴, so the thin cells that carry a thin edge widen within a cell or two.
   bool fan_edges = false;
-  /// Fluid cells across each blunt edge per blade thickness element. 1 (the default, whatever `refine`): the edge
-  /// faces keep the blade's own thickness division, so refinement does not make the cells that carry the thin edges
-  /// up- and downstream thinner than on the unrefined passage (at the tip trailing edge 4 cells of 0.06 mm at
-  /// refine 2 went unstable within three steps at CFL 0.9: cases/transonic-rotor/passage-refinement.md). 0: `refine`
-  /// (every count refined, the behaviour before).
-  int edge_refine = 1;
+  /// Fluid cells across each blunt edge (leading and trailing edge face, suction to pressure side). 0 (the default):
+  /// the blade's thickness division nt when `refine` is 1 (the unrefined passage, unchanged), one cell when refining.
+  /// Refining the old way (nt × refine cells across) made the cells that carry the thin edges up- and downstream the
+  /// thinnest of the mesh, and the fluid nodes on the edge faces between the corners, which only those thin cells
+  /// hold, slid along the face in a growing odd-even oscillation within three steps at CFL 0.9
+  /// (cases/transonic-rotor/passage-refinement.md). n > 0: n cells across.
+  int edge_cells = 0;
   /// Throws InputError listing every bad value.
   void validate() const;
 };

@@ -222,11 +222,11 @@ TEST(PassageMesh, RefinementScalesTheCount) {
   const HexMesh m1 = generate_passage(reference_blade(), MeshConfig{}, PassageSpec{});
   PassageSpec ps;
   ps.refine = 2;
-  ps.edge_refine = 0;  // every count refined, the blunt edges' thickness division too
+  ps.edge_cells = 4;  // every count refined, the blunt edges' thickness division too (nt x refine)
   EXPECT_EQ(count_block(generate_passage(reference_blade(), MeshConfig{}, ps), 1), 8 * count_block(m1, 1));
-  ps.edge_refine = 1;  // the default: the edges keep the blade's 2 thickness cells (refined_passage_mesh_test.cpp)
+  ps.edge_cells = 0;  // the default: one cell across each blunt edge when refining (refined_passage_mesh_test.cpp)
   const HexMesh m2 = generate_passage(reference_blade(), MeshConfig{}, ps);
-  EXPECT_EQ(count_block(m2, 1), 38 * (56 * 30 - 28 * 2));
+  EXPECT_EQ(count_block(m2, 1), 38 * (56 * 29 - 28));
   EXPECT_EQ(count_block(m2, 0), count_block(m1, 0));  // the blade is refined by mesh.refine_*, not passage.refine
   const auto q1 = block_quality(m1), q2 = block_quality(m2);
   EXPECT_GT(q2[1].quality.min_scaled_jacobian, 0.8 * q1[1].quality.min_scaled_jacobian);

@@ -2,9 +2,11 @@
 // steps at CFL 0.9 (step 3, t = 1.75e-7 s, with time.cfl_start/cfl_ramp_s at 0.185 ms) in the cells that carry the
 // blade-tip trailing edge downstream: refinement divided the 0.23 mm blunt edge into four cells of 0.064 mm, whose
 // eq.-(11) shock viscosity (length V^{1/3} = 6-8 times the cell's width V/A_max) diffuses across the thin direction
-// faster than the explicit step allows (cases/transonic-rotor/passage-refinement.md). The generator now keeps the
-// blade's own thickness division across the blunt edges when it refines (PassageSpec::edge_refine = 1), so no cell of
-// the refined passage is thinner, or longer in its q length against its width, than on the unrefined passage that runs.
+// faster than the explicit step allows, and the fluid nodes on the edge face between its corners, held by those thin
+// cells alone, slide along the face in a growing odd-even oscillation (cases/transonic-rotor/passage-refinement.md).
+// When refining, the generator now puts one cell across each blunt edge (PassageSpec::edge_cells = 0, automatic): no
+// fluid node between the edge corners, and no cell of the refined passage thinner, or longer in its q length against
+// its width, than on the unrefined passage.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -55,45 +57,52 @@ AirCells air_cells(const PassageSpec& ps) {
 
 // The refined passage's cells are no worse than the unrefined passage's (which runs at CFL 0.9) where it matters for
 // the breakdown: the q length against the width, V^{1/3}/(V/A_max), at most the default's (the shock viscosity's
-// diffusion number across a thin cell, per step at a given acoustic Courant number, scales with it); the shortest
-// characteristic length at least 3/4 of the default's (it sets the step; 0.79 measured, the tip LE cells); at the
-// trailing edge at least 2/3 (0.71 measured: the edge face is as wide as on the default passage, but the first cell
-// behind it is half as long, so its mean width takes in less of the widening of the rows that carry the edge
-// downstream); the aspect ratio at most the default's; the scaled Jacobian above 0.35 (0.41 on both, the H-grid
-// beside the staggered tip, away from the edges). The old division (edge_refine = 0, the edges' thickness refined
-// too; the mesh that broke down) fails the first three: trailing-edge cells 0.38 of the default's, q ratio 8.0.
+// diffusion number across a thin cell, per step at a given acoustic Courant number, scales with it: 3.3 against 7.0);
+// the shortest characteristic length, over the whole block and at the trailing edge, at least the default's (1.5
+// times, measured: the edge cells are now as wide as the blunt edge, 0.23 mm at the tip, and no longer set the step);
+// the aspect ratio at most the default's; the scaled Jacobian above 0.35 (0.41 on both, the H-grid beside the
+// staggered tip, away from the edges). The old division (edge_cells = 4 = nt x refine, the mesh that broke down)
+// fails all of the first three: trailing-edge cells 0.38 of the default's, q ratio 8.0. And no air node lies on an
+// edge face between its corners (the nodes that oscillated): the trailing-edge node set is the two corner lines.
 TEST(RefinedPassage, EdgeCellsNoThinnerThanOnTheDefaultPassage) {
   const AirCells d = air_cells(PassageSpec{});
   PassageSpec r2;
   r2.refine = 2;
   const AirCells r = air_cells(r2);
-  r2.edge_refine = 0;
-  const AirCells old = air_cells(r2);
-  std::printf("default: %ld air, shortest V/A_max %.3e m (trailing edge %.3e), max V^(1/3)/(V/A_max) %.2f, aspect %.1f, "
-              "scaled Jacobian %.3f\n", static_cast<long>(d.elements), d.shortest, d.shortest_at_te, d.worst_q_ratio,
-              d.quality.max_aspect_ratio, d.quality.min_scaled_jacobian);
-  std::printf("refine 2: %ld air, shortest %.3e m (trailing edge %.3e), q ratio %.2f, aspect %.1f, scaled Jacobian %.3f\n",
-              static_cast<long>(r.elements), r.shortest, r.shortest_at_te, r.worst_q_ratio, r.quality.max_aspect_ratio,
-              r.quality.min_scaled_jacobian);
-  std::printf("refine 2, edges refined (before): %ld air, shortest %.3e m (trailing edge %.3e), q ratio %.2f, aspect %.1f\n",
-              static_cast<long>(old.elements), old.shortest, old.shortest_at_te, old.worst_q_ratio,
-              old.quality.max_aspect_ratio);
+  PassageSpec old = r2;
+  old.edge_cells = 4;
+  const AirCells o = air_cells(old);
+  auto show = [](const char* name, const AirCells& c) {
+    std::printf("%s: %ld air, shortest V/A_max %.3e m (trailing edge %.3e), max V^(1/3)/(V/A_max) %.2f, aspect %.1f, "
+                "scaled Jacobian %.3f\n", name, static_cast<long>(c.elements), c.shortest, c.shortest_at_te,
+                c.worst_q_ratio, c.quality.max_aspect_ratio, c.quality.min_scaled_jacobian);
+  };
+  show("default", d);
+  show("refine 2", r);
+  show("refine 2, 4 cells across the edges (before)", o);
   EXPECT_LE(r.worst_q_ratio, d.worst_q_ratio);
-  EXPECT_GE(r.shortest, 0.75 * d.shortest);
-  EXPECT_GE(r.shortest_at_te, 2.0 / 3.0 * d.shortest_at_te);
+  EXPECT_GE(r.shortest, d.shortest);
+  EXPECT_GE(r.shortest_at_te, d.shortest_at_te);
   EXPECT_LE(r.quality.max_aspect_ratio, d.quality.max_aspect_ratio);
   EXPECT_GT(r.quality.min_scaled_jacobian, 0.35);
-  // 19 span x 2 x (28 x 2 axial x (14 + 2 + 14) pitchwise, less the blade's 28 x 2): 61,712 (63,840 before).
-  EXPECT_EQ(r.elements, 38 * (56 * 30 - 28 * 2));
-  EXPECT_GT(old.worst_q_ratio, d.worst_q_ratio);
-  EXPECT_LT(old.shortest, 0.5 * d.shortest);
-  EXPECT_LT(old.shortest_at_te, 0.5 * d.shortest_at_te);
+  // 19 span x 2 x (28 x 2 axial x (14 + 1 + 14) pitchwise, less the blade's 28 x 1): 60,648 (63,840 before).
+  EXPECT_EQ(r.elements, 38 * (56 * 29 - 28));
+  EXPECT_GT(o.worst_q_ratio, d.worst_q_ratio);
+  EXPECT_LT(o.shortest, 0.5 * d.shortest);
+  EXPECT_LT(o.shortest_at_te, 0.5 * d.shortest_at_te);
+  const HexMesh m = generate_passage(BladeConfig{}, MeshConfig{}, r2);
+  EXPECT_EQ(m.node_set("air_trailing_edge").size(), 2u * (38 + 1));
+  EXPECT_EQ(m.node_set("air_leading_edge").size(), 2u * (38 + 1));
+  PassageSpec r3;
+  r3.refine = 3;
+  EXPECT_NO_THROW(generate_passage(BladeConfig{}, MeshConfig{}, r3));  // validates: no inverted element
 }
 
-// edge_refine only acts when refining: the default passage (refine 1) is the same mesh bit for bit either way.
+// edge_cells = 0 only acts when refining: the default passage (refine 1) is the blade's 2 cells, the same mesh bit for
+// bit as with edge_cells = 2.
 TEST(RefinedPassage, DefaultPassageUnchanged) {
   PassageSpec a, b;
-  b.edge_refine = 0;
+  b.edge_cells = 2;
   const HexMesh ma = generate_passage(BladeConfig{}, MeshConfig{}, a), mb = generate_passage(BladeConfig{}, MeshConfig{}, b);
   ASSERT_EQ(ma.num_nodes(), mb.num_nodes());
   EXPECT_EQ(ma.x, mb.x);
