@@ -51,7 +51,7 @@ TEST(FlowFields, DerivedFieldsMatchAHandCalculationOnAUniformFlow) {
   std::ofstream(file) << kUniformCase;
   CaseReader reader(file.string(), {});
   StudyConfig study = read_config(reader);
-  FlowConfig flow = read_flow_config(reader);
+  FlowConfig flow = read_flow_config(reader, study);
   reader.finish();
   FlowStudy s(study, flow, {file.string(), reader.sha256(), {}, reader.resolved()}, true);
   const double omega = 600 * 2 * std::numbers::pi / 60;

@@ -116,7 +116,7 @@ TEST(PassageSteady, SteadyCaseBladeIsTheVacuumCasesBlade) {
   auto load = [](const std::string& file) {
     tamale::CaseReader r(file, {});
     const tamale::StudyConfig c = tamale::read_config(r);
-    tamale::read_flow_config(r);
+    tamale::read_flow_config(r, c);
     r.finish();
     return c;
   };
