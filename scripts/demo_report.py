@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Assembles out/demo/report.md from the run directories and tamale-post's JSON (no analysis of its own).
 
-    demo_report.py OUT WALL_S FIG_S [VACUUM_S PASSAGE_S]
+    demo_report.py OUT WALL_S FIG_S [VACUUM_S PASSAGE_S [FLOW_S]]
 
 Works with whatever runs scripts/demo made: the short demo (bending and torsion impulses at 0 and 20,000 rpm) or the full study
 (DEMO_FULL=1: bending and torsion impulses at 0, 10,000, 20,000 rpm and both hourglass forms). A table whose runs are
@@ -14,6 +14,7 @@ from pathlib import Path
 out = Path(sys.argv[1])
 wall_s, fig_s = sys.argv[2], sys.argv[3]
 vacuum_s, passage_s = (sys.argv[4], sys.argv[5]) if len(sys.argv) > 5 else (None, None)
+flow_s = sys.argv[6] if len(sys.argv) > 6 else None
 PAPER_T2 = {0: (1110, 10, 2590, 30), 10000: (1160, 31, 2610, 35), 20000: (1310, 13, 2670, 21)}
 PAPER_T3 = {"leading_edge": 0.0059, "midchord": 0.0036, "trailing_edge": 0.0008}
 PAPER_ZETA_V = {"bending": 0.00207, "torsion": 0.0210}  # 20,000 rpm
@@ -58,7 +59,8 @@ if vacuum:
     first = load(out / vacuum[0] / "run.json")
     timing = f"total wall time {wall_s} s"
     if vacuum_s is not None:
-        timing += f" (blade runs {vacuum_s} s, passage {passage_s} s, figures {fig_s} s)"
+        timing += f" (blade runs {vacuum_s} s, passage {passage_s} s, " + (f"in-flow pair {flow_s} s, " if flow_s else "") + \
+            f"figures {fig_s} s)"
     else:
         timing += f" (figures {fig_s} s)"
     lines += [f"tamale {first['version']}; case `{first['case_file']}` (sha256 `{first['case_sha256'][:16]}…`); "
@@ -158,6 +160,32 @@ if passage.exists():
     if pidx.exists():
         lines += ["", "### Passage figures", "", pidx.read_text().replace("](", "](figures-passage/")]
     lines.append("")
+
+pair = out / "damping_pair.json"
+if pair.exists():
+    dj = load(pair)
+    fj = load(out / "pair_flow" / "run.json")
+    vj = load(out / "pair_vacuum" / "run.json")
+    lines += ["## The blade in flow: one coarse pair (`flow.toml`, 4 span x 8 chord blade, coarse passage)", "",
+              "The same bending impulse (1 N: the paper's amplitude regime) in vacuum and in the design-point flow; the "
+              "in-flow run held the blade while its flow settled, relaxed it in the flow, then impulsed it. Coarse: "
+              "a first look at the method, not the paper's numbers (`scripts/paper` runs those).", "",
+              "| | vacuum | in flow |", "|---|---|---|"]
+    tv = vj.get("steady_tip_normal_displacement_m", {})
+    tf = fj.get("steady_tip_normal_displacement_m", {})
+    for k in ("leading_edge", "midchord", "trailing_edge"):
+        if k in tv and k in tf:
+            lines.append(f"| relaxed tip displacement, {k.replace('_', ' ')} [cm] | {tv[k] * 100:.4f} | {tf[k] * 100:.4f} |")
+    for m in dj.get("modes", []):
+        def v(key):
+            x, u = m.get(key), m.get(key + "_uncertainty")
+            return "n/a" if x is None else (f"{x:.4g} ± {u:.2g}" if u is not None else f"{x:.4g}")
+        lines += [f"| {m['name']}: ζ (paper's method) | {v('zeta_vacuum')} | {v('zeta_flow')} |",
+                  f"| {m['name']}: ζ_a = ζ_tot − ζ_v (eq. 22) | | {v('zeta_aero')} |",
+                  f"| {m['name']}: ζ_a, matrix pencil | | {v('zeta_aero_alt')} |",
+                  f"| {m['name']}: ζ_a, energy the air takes (interface work) | | {v('zeta_aero_interface_work')} |"]
+    lines += ["", f"In-flow run: {fj['mesh']['elements']} hexahedra (blade and air), {fj['steps']} steps after the "
+              f"impulse, {fj['wall_time_s']:.0f} s wall. Figures 7-13 of the pair: `figures-flow/`.", ""]
 
 md = sorted(out.glob("modes_*.md"))
 if md:

@@ -441,6 +441,10 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     double t_prev = 0;
     bool ok = true;
     progress.start_phase(0.0);
+    // The relaxation takes the paper's common step. Subcycled (time.subcycle), the stops fire at the substeps'
+    // kinetic-energy noise (569 stops in 5 ms on the coarse passage against 11 in 1.1 ms) and the force test does not
+    // close (0.21 of the centripetal load after 5 ms, one trailing-edge node carrying it, against 6e-3).
+    solver_->set_subcycling(false, study_.time.cfl);
     const RelaxationResult res = relax_dynamically(
         s, tc, study_.relax, ok,
         [&](double t, long step) {
@@ -477,6 +481,7 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     }
     commit_file(relax_path);
     loop_.dt_prev = res.dt_prev;
+    solver_->set_subcycling(flow_.subcycle, study_.time.cfl);  // the impulse phase as configured
     pre_.relax_converged = res.converged;
     pre_.relax_stops = res.stops;
     pre_.relax_steps = static_cast<double>(res.steps);

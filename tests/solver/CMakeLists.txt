@@ -19,5 +19,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/loaded_machine_test.cmake)  # issue 14: the 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fsi/CMakeLists.txt)
   add_subdirectory(fsi)  # the coupled model (issue 11)
 endif()
+add_subdirectory(inflow)  # the in-flow study (issue 12)
 tamale_add_test(tamale_modal_test verification modal_test.cpp)  # issue 13
 target_link_libraries(tamale_modal_test PRIVATE tamale_modal)

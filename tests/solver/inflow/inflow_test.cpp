@@ -1,0 +1,190 @@
+// The in-flow study of cases/transonic-rotor/flow.toml (issue 12, paper p. 6-8) on the coarse passage: the flow about
+// the held blade, the blade released and relaxed in the flowing air, the impulse at t = 0; relaxed.bin continues it;
+// the air damps the blade (ζ_a > 0 by the paper's method and the energy the air takes, eq. 22).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "post/series.hpp"
+
+namespace {
+
+const std::string kSrc = TAMALE_SOURCE_DIR;
+const std::string kBin = TAMALE_BIN_DIR;
+// The coarse blade (4 x 8 x 2) with the paper's eq. (15) at Q = 0.10: on these flat elements it damps the bending
+// mode at ζ_v ≈ 0.2 (measured), so the vibration is gone within the 4 ms record.
+const std::string kCoarseBlade = " --set mesh.span_elements=4 --set mesh.chord_elements=8";
+const std::string kCoarse = kCoarseBlade +
+                            " --set fluid.mesh.upstream_elements=3 --set fluid.mesh.downstream_elements=3"
+                            " --set fluid.mesh.suction_elements=3 --set fluid.mesh.pressure_elements=3";
+// The held-blade phase long enough for the coarse passage's start-up (steady_test: ~2 ms), a relaxation to 1 % of the
+// centripetal load (the coarse blade's first stops), and a bending impulse at the paper's amplitude regime.
+const std::string kPhases =
+    " --set fsi.steady_time_s=4e-3 --set output.average_window_s=1e-3 --set relax.residual_tolerance=1e-2"
+    " --set relax.max_time_s=5e-3";
+
+std::string out_dir(const std::string& name) { return "/tmp/tamale_inflow_" + name + "_" + std::to_string(::getpid()); }
+
+int run(const std::string& args) {
+  const std::string cmd = kBin + "/tamale run " + args + " -q > /dev/null 2>&1";
+  return std::system(cmd.c_str());
+}
+
+nlohmann::json run_json(const std::string& dir) {
+  std::ifstream in(dir + "/run.json");
+  return nlohmann::json::parse(in);
+}
+
+bool exists(const std::string& p) { return std::ifstream(p).good(); }
+
+// A JSON number, NaN when absent or null (tamale-post writes null for a failed estimate).
+double number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+// One in-flow run shared by the checks below (the phases are the expensive part; ctest runs each TEST in a process
+// of its own, so the checks are one TEST).
+struct InFlowRun {
+  std::string dir = out_dir("flow");
+  int rc;
+  InFlowRun()
+      : rc(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + dir + kCoarse + kPhases +
+               " --threads 1 --set time.end_s=3.5e-3 --set output.history_interval_s=5e-6")) {}
+};
+
+void held_then_relaxed_then_impulsed(const InFlowRun& r) {
+  SCOPED_TRACE("held_then_relaxed_then_impulsed");
+  for (const char* f : {"steady.csv", "relax.csv", "relaxed.bin", "history.csv", "run.json", "fields.pvd", "steady.pvd"})
+    EXPECT_TRUE(exists(r.dir + "/" + f)) << f;
+  const auto j = run_json(r.dir);
+  const auto& pre = j.at("pre_impulse");
+  EXPECT_TRUE(pre.at("relax").at("converged").get<bool>());
+  EXPECT_LT(pre.at("relax").at("residual").get<double>(), 1e-2);
+  EXPECT_NEAR(pre.at("steady_phase").at("time_s").get<double>(), 4e-3, 1e-12);
+  // Paper p. 6: "no noticeable change in the steady aerodynamics" as the blade relaxes (issue 12: within 0.5 %; the
+  // coarse passage's limit cycle swings about 1 %, its means over 2.45 ms move less).
+  EXPECT_LT(std::fabs(pre.at("design_point_change").at("mdot").get<double>()), 5e-3);
+  EXPECT_LT(std::fabs(pre.at("design_point_change").at("pt_ratio").get<double>()), 5e-3);
+  // History: the vacuum run's blade columns from t = 0 (the impulse), starting at the relaxed tip displacement.
+  const auto h = tamale::post::read_series(r.dir, 20);
+  EXPECT_EQ(h.t.front(), 0.0);
+  EXPECT_EQ(h.metadata.at("medium"), "flow");
+  EXPECT_EQ(h.metadata.at("impulse_mode"), "bending");
+  const double le = j.at("steady_tip_normal_displacement_m").at("leading_edge").get<double>();
+  EXPECT_NEAR(h.column("tip_le_normal").front(), le, 1e-9 * std::fabs(le));  // history.csv: 10 digits
+  std::printf("coarse in flow: relaxed tip LE %.5f cm, mid %.5f cm, TE %.5f cm; %g stops, %.3f ms, residual %.2e\n",
+              100 * le, 100 * j["steady_tip_normal_displacement_m"]["midchord"].get<double>(),
+              100 * j["steady_tip_normal_displacement_m"]["trailing_edge"].get<double>(),
+              pre["relax"]["stops"].get<double>(), 1e3 * pre["relax"]["time_s"].get<double>(),
+              pre["relax"]["residual"].get<double>());
+}
+
+void the_air_bends_the_blade_further_toward_its_suction_side(const InFlowRun& r) {
+  SCOPED_TRACE("the_air_bends_the_blade_further_toward_its_suction_side");
+  // Table 3 (paper): positive toward the suction side; in flow beyond vacuum at every probe. The coarse vacuum blade
+  // relaxed to the same force residual.
+  const std::string vac = out_dir("vacuum");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/vacuum.toml -o " + vac + kCoarseBlade +
+                " --set relax.residual_tolerance=1e-2 --set relax.tolerance=1e-4 --set time.end_s=1e-4"),
+            0);
+  const auto jv = run_json(vac)["steady_tip_normal_displacement_m"];
+  const auto jf = run_json(r.dir)["steady_tip_normal_displacement_m"];
+  for (const char* k : {"leading_edge", "midchord"}) {
+    std::printf("%s: vacuum %.5f cm, flow %.5f cm\n", k, 100 * jv[k].get<double>(), 100 * jf[k].get<double>());
+    EXPECT_GT(jf[k].get<double>(), jv[k].get<double>() + 1e-5) << k;  // by more than 0.001 cm
+  }
+}
+
+void continues_from_the_relaxed_state(const InFlowRun& r) {
+  SCOPED_TRACE("continues_from_the_relaxed_state");
+  // Same case and impulse from relaxed.bin: the same rows, bit for bit (the pre-impulse phases are skipped).
+  const std::string b = out_dir("from_relaxed");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + b + kCoarse + kPhases +
+                " --threads 1 --set time.end_s=4e-4 --set output.history_interval_s=5e-6 --restart " + r.dir +
+                "/relaxed.bin"),
+            0);
+  EXPECT_FALSE(exists(b + "/relax.csv"));
+  auto rows = [](const std::string& dir) {  // the data lines of history.csv
+    std::ifstream in(dir + "/history.csv");
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] != '#') out.push_back(line);
+    return out;
+  };
+  const auto ra = rows(r.dir), rb = rows(b);
+  ASSERT_GT(rb.size(), 50u);
+  ASSERT_GE(ra.size(), rb.size());
+  // Row 1 is t = 0: its slide_momentum_residual is of the step before (the relaxation's, or none); the last row is
+  // where the shorter run lands its final step on its own end time.
+  for (std::size_t i = 2; i + 1 < rb.size(); ++i) ASSERT_EQ(rb[i], ra[i]) << "row " << i;
+  const auto ha = tamale::post::read_series(r.dir, 20), hb = tamale::post::read_series(b, 20);
+  for (const char* col : {"tip_le_normal", "tip_mid_normal", "tip_te_normal", "mdot_out", "energy_solid_strain"})
+    EXPECT_EQ(hb.column(col).front(), ha.column(col).front()) << col;
+  // It reports the phases it started from.
+  EXPECT_TRUE(run_json(b).contains("pre_impulse"));
+}
+
+void the_air_takes_energy_from_the_vibrating_blade(const InFlowRun& r) {
+  SCOPED_TRACE("the_air_takes_energy_from_the_vibrating_blade");
+  const auto h = tamale::post::read_series(r.dir, 20);
+  // Over whole cycles after the impulse (0.1 ms) the air does net negative work on the blade: aerodynamic damping
+  // (ζ_a > 0). Whole cycles, from an upward crossing of the relaxed tip position to the last one: over part of a cycle
+  // the steady air load works on the vibration's displacement (+-5e-3 J here, twice per period).
+  const auto& w = h.column("interface_work");
+  const auto& x = h.column("tip_le_normal");
+  std::vector<double> cross_t, cross_w;
+  for (std::size_t i = 1; i < h.size(); ++i) {
+    const double a = x[i - 1] - x.front(), b = x[i] - x.front();
+    if (h.t[i - 1] > 0.3e-3 && a < 0 && b >= 0) {
+      const double s = a / (a - b);
+      cross_t.push_back(h.t[i - 1] + s * (h.t[i] - h.t[i - 1]));
+      cross_w.push_back(w[i - 1] + s * (w[i] - w[i - 1]));
+    }
+  }
+  ASSERT_GE(cross_t.size(), 2u);  // at least one whole cycle
+  const double lost = cross_w.front() - cross_w.back(), given = h.column("work_external").back();
+  std::printf("impulse work %.3e J; the air's work on the blade over %zu cycles (%.3f-%.3f ms): %.3e J\n", given,
+              cross_t.size() - 1, 1e3 * cross_t.front(), 1e3 * cross_t.back(), -lost);
+  EXPECT_GT(lost, 0.0);
+  EXPECT_LT(lost, given);
+  // tamale-post damping against a vacuum run of the same impulse: ζ_a = ζ_tot − ζ_v > 0 (eq. 22).
+  const std::string vac = out_dir("vacuum_impulse");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/vacuum.toml -o " + vac + kCoarseBlade +
+                " --set relax.residual_tolerance=1e-2 --set relax.tolerance=1e-4 --set impulse.force_n=1"
+                " --set time.end_s=3.5e-3"),
+            0);
+  const std::string json = out_dir("damping") + ".json";
+  const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + r.dir +
+                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(json);
+  const auto d = nlohmann::json::parse(in);
+  const auto& m = d.at("modes").at(0);
+  std::printf("coarse bending: zeta_v %.5f zeta_tot %.5f; zeta_a: paper's method %.5f, pencil %.5f, interface work %.5f\n",
+              m.at("zeta_vacuum").get<double>(), m.at("zeta_flow").get<double>(), m.at("zeta_aero").get<double>(),
+              number(m, "zeta_aero_alt"), number(m, "zeta_aero_interface_work"));
+  // The paper's method (eq. 22, a small difference of two large ζ on this coarse blade) and the energy the air takes
+  // (independent of the vacuum run) agree on the sign: the air damps the bending mode.
+  EXPECT_GT(m.at("zeta_aero").get<double>(), 0.0);
+  EXPECT_GT(number(m, "zeta_aero_interface_work"), 0.0);
+}
+
+TEST(InFlow, CoarsePassageStudy) {
+  const InFlowRun r;
+  ASSERT_EQ(r.rc, 0);
+  held_then_relaxed_then_impulsed(r);
+  the_air_bends_the_blade_further_toward_its_suction_side(r);
+  continues_from_the_relaxed_state(r);
+  the_air_takes_energy_from_the_vibrating_blade(r);
+}
+
+}  // namespace
