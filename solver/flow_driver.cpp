@@ -943,6 +943,9 @@ void FlowStudy::load_restart(const fs::path& file) {
   } catch (const InputError& e) {
     throw InputError(file.string() + ": " + e.what());
   }
+  // The impulse's load shape is the case's, not the state's: a torsion study continued from a bending run's
+  // relaxed.bin takes eqs. (20)-(21) of its own impulse.* keys (the file holds the writer's).
+  if (coupled_ && flow_.mesh_kind == "passage") set_impulse_shape(mesh_, study_.impulse, probes_, solver_->nodes());
   if (!(study_.time.end_s > loop_.t))
     throw InputError(file.string() + ": the restart state is at t = " + num(loop_.t) + " s; time.end_s = " +
                      num(study_.time.end_s) + " s must be later");

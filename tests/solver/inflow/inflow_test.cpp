@@ -131,6 +131,16 @@ void continues_from_the_relaxed_state(const InFlowRun& r) {
     EXPECT_EQ(hb.column(col).front(), ha.column(col).front()) << col;
   // It reports the phases it started from.
   EXPECT_TRUE(run_json(b).contains("pre_impulse"));
+  // Another impulse from the same relaxed state takes its own load shape (eq. 21), not the file's (eq. 20).
+  const std::string c = out_dir("torsion_from_relaxed");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + c + kCoarse + kPhases +
+                " --threads 1 --set impulse.mode=torsion --set time.end_s=1.5e-4 --set output.history_interval_s=5e-6"
+                " --restart " + r.dir + "/relaxed.bin"),
+            0);
+  const auto hc = tamale::post::read_series(c, 20);
+  EXPECT_EQ(hc.metadata.at("impulse_mode"), "torsion");
+  EXPECT_NE(hc.column("work_external").back(), ha.column("work_external")[hc.size() - 1]);
+  EXPECT_NE(hc.column("tip_te_normal").back(), ha.column("tip_te_normal")[hc.size() - 1]);
 }
 
 void the_air_takes_energy_from_the_vibrating_blade(const InFlowRun& r) {
