@@ -588,13 +588,18 @@ void FlowStudy::hold_blade(bool held) {
   for (Index n : mesh_.node_set("blade_hub")) nodes.fixed[n] = 7;
   solver_->fixed_changed();
   flow_.lock_blade = held;  // the held blade takes the air's steps
-  if (held) {
+  follow_structure(!held);
+}
+
+// The air's reference mesh follows the structure (fsi/reference_motion.hpp), or stays where it is (a held blade).
+void FlowStudy::follow_structure(bool on) {
+  if (!on) {
     solver_->set_reference_motion({});
-  } else {
-    const ReferenceMotion* follower = follower_.get();
-    solver_->set_reference_motion([follower](const double* x, const double* y, const double* z, double* xr, double* yr,
-                                             double* zr) { follower->update(x, y, z, xr, yr, zr); });
+    return;
   }
+  const ReferenceMotion* follower = follower_.get();
+  solver_->set_reference_motion([follower](const double* x, const double* y, const double* z, double* xr, double* yr,
+                                           double* zr) { follower->update(x, y, z, xr, yr, zr); });
 }
 
 nlohmann::json FlowStudy::pre_phases_json() const {
@@ -1006,11 +1011,7 @@ void FlowStudy::attach_slide_surface() {
     for (Index n : mesh_.node_set("air_blade_tip")) radius[n] = 0.0;
   }
   follower_ = std::make_unique<ReferenceMotion>(mesh_, ref, moving, fixed, std::move(radius));
-  if (!flow_.lock_blade) {
-    const ReferenceMotion* follower = follower_.get();
-    solver_->set_reference_motion([follower](const double* x, const double* y, const double* z, double* xr, double* yr,
-                                             double* zr) { follower->update(x, y, z, xr, yr, zr); });
-  }
+  follow_structure(!flow_.lock_blade);
 }
 
 // Kinetic and strain energy of the solid, its internal-energy and hourglass accumulators, and the air's total energy.

@@ -102,6 +102,7 @@ class FlowStudy {
   void run_pre_phases(const std::filesystem::path& out, Progress& progress);
   /// Holds every blade node (the blade at rest in the flow) or releases it to the clamp on its hub.
   void hold_blade(bool held);
+  void follow_structure(bool on);
   /// The time loop from loop_.t to `t_end`: history rows, probes, dumps, checkpoints every `checkpoint_interval_s`
   /// (0: none), the steadiness stop; returns (converged, converged_at).
   std::pair<bool, double> march(RunOutputs& o, Progress& progress, const char* label, double t_end,
