@@ -1,12 +1,15 @@
 // Invariances of the ALE gas step on a fully periodic box: free-stream preservation on a distorted mesh whose nodes
-// move, and conservation of mass, momentum and total energy through Lagrange step + relaxation + advection with a
-// random mesh motion.
+// move (at random, and following a vibrating "blade" surface through fsi/reference_motion.hpp, as the air mesh of the
+// coupled model does), and conservation of mass, momentum and total energy through Lagrange step + relaxation +
+// advection with a random mesh motion.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <numbers>
 #include <random>
 
+#include "solver/fsi/reference_motion.hpp"
+#include "solver/fsi/slide_surface.hpp"
 #include "tests/solver/fluid/fluid_support.hpp"
 
 namespace tamale::test {
@@ -73,6 +76,80 @@ TEST(GasAle, UniformFlowStaysUniformOnADistortedMovingPeriodicMesh) {
     err_u = std::max({err_u, std::fabs(c.vx[i] - u0[0]), std::fabs(c.vy[i] - u0[1]), std::fabs(c.vz[i] - u0[2])});
   }
   std::printf("free stream after t = 1.0: max |rho-1| %.2e, |p-1| %.2e, |u-u0| %.2e\n", err_rho, err_p, err_u);
+  EXPECT_LT(err_rho, 1e-12);
+  EXPECT_LT(err_p, 1e-12);
+  EXPECT_LT(err_u, 1e-12);
+}
+
+// Issue 11, "the air follows the blade": the same free stream, its reference mesh now moved by the coupled model's
+// ReferenceMotion. A "blade" surface, the interior plane i = n/2 of the box (master faces; the air nodes on it its
+// slaves), is prescribed to vibrate normal to itself, D = a sin(ωt) sin(πj/n) sin(πk/n) e_x, as a blade mode would; the
+// air's reference follows it with the smooth weight that falls to zero at the (periodic) boundaries. The air does not
+// see the plane (no constraint): what is tested is that relaxation and advection onto this moving reference keep a
+// uniform flow uniform, to round-off, as the random motion above does. The displacement (a = 0.04 of the box,
+// one cell of 8 is 0.125) and the frequency (ωt through three periods in the run) are large against a blade's.
+TEST(GasAle, UniformFlowStaysUniformWhileTheAirMeshFollowsAVibratingSurface) {
+  const int n = 8;
+  PeriodicBox box(n, 0.03);
+  LagrangeSolver& s = *box.solver;
+  const HexMesh& m = box.mesh;
+  const Index ne = m.num_elements(), nn = m.num_nodes();
+  auto id = [&](int i, int j, int k) { return static_cast<Index>((k * (n + 1) + j) * (n + 1) + i); };
+  // The surface's own (master) nodes: copies of the plane's nodes appended after the air's, in a mesh that only the
+  // follower sees (a slide surface's masters and slaves are distinct nodes, as blade and air are).
+  HexMesh with_surface = m;
+  auto ghost = [&](int j, int k) { return nn + static_cast<Index>(k * (n + 1) + j); };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j) {
+      const Index p = id(n / 2, j, k);
+      with_surface.x.push_back(m.x[p]);
+      with_surface.y.push_back(m.y[p]);
+      with_surface.z.push_back(m.z[p]);
+    }
+  SlideSurfaceSpec spec;
+  SlideSurfaceSide side;
+  side.name = "vibrating plane";
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j) side.faces.push_back({ghost(j, k), ghost(j + 1, k), ghost(j + 1, k + 1), ghost(j, k + 1)});
+  for (int k = 1; k < n; ++k)
+    for (int j = 1; j < n; ++j) side.slaves.push_back(id(n / 2, j, k));
+  spec.sides.push_back(side);
+  SlideSurface surface(spec, with_surface.x.data(), with_surface.y.data(), with_surface.z.data());
+  std::vector<char> is_fixed(nn, 0);
+  std::vector<Index> fixed, moving;
+  for (const char* b : {"xmin", "xmax", "ymin", "ymax", "zmin", "zmax"})
+    for (Index i : m.node_set(b)) is_fixed[i] = 1;
+  for (Index i = 0; i < nn; ++i) (is_fixed[i] ? fixed : moving).push_back(i);
+  ReferenceMotion follower(with_surface, surface, moving, fixed, {});
+  const double a = 0.04, omega = kTwoPi * 3.0;
+  double t_now = 0;
+  std::vector<double> sx = with_surface.x;  // the prescribed surface positions (only the masters' are read)
+  double largest = 0;
+  s.set_reference_motion([&](const double*, const double*, const double*, double* xr, double* yr, double* zr) {
+    for (int k = 0; k <= n; ++k)
+      for (int j = 0; j <= n; ++j)
+        sx[ghost(j, k)] = with_surface.x[ghost(j, k)] + a * std::sin(omega * t_now) *
+                                                       std::sin(std::numbers::pi * j / n) *
+                                                       std::sin(std::numbers::pi * k / n);
+    follower.update(sx.data(), with_surface.y.data(), with_surface.z.data(), xr, yr, zr);
+    for (Index i = 0; i < nn; ++i) largest = std::max(largest, std::fabs(xr[i] - m.x[i]));
+  });
+  const double u0[3] = {0.3, -0.2, 0.1};
+  s.initialize_gas(std::vector<double>(ne, 1.0), std::vector<double>(ne, 2.5), std::vector<double>(nn, u0[0]),
+                   std::vector<double>(nn, u0[1]), std::vector<double>(nn, u0[2]));
+  march(s, 1.0, 0.5, [&](double t) { t_now = t; });
+  double err_rho = 0, err_p = 0, err_u = 0;
+  for (Index e = 0; e < ne; ++e) {
+    err_rho = std::max(err_rho, std::fabs(s.elements().mass[e] / s.elements().cur.volume[e] - 1.0));
+    err_p = std::max(err_p, std::fabs(s.pressure(e) - 1.0));
+  }
+  for (Index i = 0; i < nn; ++i) {
+    const auto& c = s.nodes().cur;
+    err_u = std::max({err_u, std::fabs(c.vx[i] - u0[0]), std::fabs(c.vy[i] - u0[1]), std::fabs(c.vz[i] - u0[2])});
+  }
+  std::printf("free stream, mesh following a vibrating surface (largest reference shift %.3f): max |rho-1| %.2e, "
+              "|p-1| %.2e, |u-u0| %.2e\n", largest, err_rho, err_p, err_u);
+  EXPECT_GT(largest, 0.8 * a);  // the reference mesh did move by about the surface's amplitude (not a no-op)
   EXPECT_LT(err_rho, 1e-12);
   EXPECT_LT(err_p, 1e-12);
   EXPECT_LT(err_u, 1e-12);
