@@ -14,6 +14,7 @@
 #include <numbers>
 #include <string>
 
+#include "bench/bench_support.hpp"
 #include "solver/core/omp_runtime.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
 #include "solver/mesh/generators.hpp"
@@ -22,20 +23,7 @@ using namespace tamale;
 
 namespace {
 
-/// Resident set size of this process [bytes] (/proc/self/status VmRSS; 0 where there is none).
-double resident_bytes() {
-  std::ifstream in("/proc/self/status");
-  std::string key;
-  while (in >> key) {
-    if (key == "VmRSS:") {
-      double kb = 0;
-      in >> kb;
-      return 1024.0 * kb;
-    }
-    in.ignore(1 << 16, '\n');
-  }
-  return 0.0;
-}
+using bench::resident_bytes;
 
 /// VmRSS growth of the first measurement (mesh, solver, initial state, timed steps) [bytes]; later measurements reuse
 /// freed memory, so only the first is meaningful.
