@@ -16,13 +16,7 @@
 namespace tamale::post {
 namespace {
 
-std::string format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-std::string window_text(const Window& w) { return format(w.begin) + ":" + format(w.end) + " s"; }
+std::string window_text(const Window& w) { return format_number(w.begin) + ":" + format_number(w.end) + " s"; }
 
 // The paper's Table 4 amplitude for a mode: by name (bending, torsion); an unnamed mode by the run's impulse when it
 // excites one mode and one was found, else by frequency order (mode 1 first bending, mode 2 first torsion).
@@ -64,8 +58,8 @@ Window choose_window(const Window* given, Window fallback, const ModesReport& ru
       throw AnalysisError(run.source + ": " + what + " window " + window_text(*given) + " outside the signal (" +
                           window_text({t_first, t_last}) + ")");
     if (given->end > usable_end)
-      warnings.push_back(what + " window ends at " + format(given->end) + " s, inside the filter's end taper (from " +
-                         format(usable_end) + " s)");
+      warnings.push_back(what + " window ends at " + format_number(given->end) + " s, inside the filter's end taper (from " +
+                         format_number(usable_end) + " s)");
     return *given;
   }
   const Window clipped{std::max(fallback.begin, t_first), std::min(fallback.end, usable_end)};
@@ -78,6 +72,12 @@ Window choose_window(const Window* given, Window fallback, const ModesReport& ru
 }
 
 }  // namespace
+
+std::string format_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
 
 Window default_frequency_window(std::size_t index, double frequency_hz, double second_mode_hz) {
   if (index == 0) return {0.002, 0.008};  // first bending, p. 8
@@ -102,8 +102,8 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
   run.t = series.t;
   const auto& x = series.column(options.column);
   if (series.resampled)
-    run.warnings.push_back("t not uniform (steps " + format(series.source_dt_min) + " to " +
-                           format(series.source_dt_max) + " s): resampled at dt = " + format(series.dt) + " s");
+    run.warnings.push_back("t not uniform (steps " + format_number(series.source_dt_min) + " to " +
+                           format_number(series.source_dt_max) + " s): resampled at dt = " + format_number(series.dt) + " s");
 
   run.spectrum = compute_psd(x, series.dt, options.spectrum);
   auto search = search_peaks(run.spectrum, options.peaks);
@@ -158,7 +158,7 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     // Asked for: named, given a window, or counted by max_modes. Only such a mode's failure fails the analysis.
     const bool requested =
         m < options.names.size() || given_frequency_window || given_fit_window || options.peaks.max_modes > 0;
-    const std::string label = mode.name + " (" + format(f_peak) + " Hz)";
+    const std::string label = mode.name + " (" + format_number(f_peak) + " Hz)";
     const double chatter_gap = 0.25 / f_peak;
     const double t0 = series.t.front();
     try {
@@ -204,25 +204,25 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     const double f = mode.frequency.frequency_hz;
     const double allowed = options.peak_mismatch_resolutions * run.spectrum.resolution_hz;
     if (f < mode.band.low_hz || f >= mode.band.high_hz)
-      mode.warnings.push_back("frequency from the extrema " + format(f) + " Hz lies outside the band " +
-                              format(mode.band.low_hz) + "-" + format(mode.band.high_hz) +
+      mode.warnings.push_back("frequency from the extrema " + format_number(f) + " Hz lies outside the band " +
+                              format_number(mode.band.low_hz) + "-" + format_number(mode.band.high_hz) +
                               " Hz: the filtered response is not this mode's");
     else if (std::abs(f - f_peak) > allowed)
-      mode.warnings.push_back("frequency from the extrema " + format(f) + " Hz differs from the spectral peak " +
-                              format(f_peak) + " Hz by more than " + format(allowed) + " Hz (" +
-                              format(options.peak_mismatch_resolutions) + " x the resolution 1/T)");
+      mode.warnings.push_back("frequency from the extrema " + format_number(f) + " Hz differs from the spectral peak " +
+                              format_number(f_peak) + " Hz by more than " + format_number(allowed) + " Hz (" +
+                              format_number(options.peak_mismatch_resolutions) + " x the resolution 1/T)");
     if (std::isfinite(mode.alt.frequency_hz) && std::abs(mode.alt.frequency_hz - f_peak) > allowed)
-      mode.warnings.push_back("matrix pencil pole at " + format(mode.alt.frequency_hz) +
-                              " Hz differs from the spectral peak " + format(f_peak) + " Hz by more than " +
-                              format(allowed) + " Hz: zeta_alt may belong to another pole");
+      mode.warnings.push_back("matrix pencil pole at " + format_number(mode.alt.frequency_hz) +
+                              " Hz differs from the spectral peak " + format_number(f_peak) + " Hz by more than " +
+                              format_number(allowed) + " Hz: zeta_alt may belong to another pole");
     if (!(mode.fit.zeta > 0))
-      mode.warnings.push_back("envelope zeta " + format(mode.fit.zeta) +
+      mode.warnings.push_back("envelope zeta " + format_number(mode.fit.zeta) +
                               " <= 0: the extrema do not decay in the fit window (too short a window, or beating)");
     const double combined = std::hypot(mode.fit.zeta_std, std::isfinite(mode.alt.zeta_std) ? mode.alt.zeta_std : 0.0);
     if (std::abs(mode.fit.zeta - mode.alt.zeta) > options.disagreement_factor * combined)
-      mode.warnings.push_back("zeta estimates disagree: envelope " + format(mode.fit.zeta) + " +- " +
-                              format(mode.fit.zeta_std) + ", matrix pencil " + format(mode.alt.zeta) + " +- " +
-                              format(mode.alt.zeta_std) + " (more than " + format(options.disagreement_factor) +
+      mode.warnings.push_back("zeta estimates disagree: envelope " + format_number(mode.fit.zeta) + " +- " +
+                              format_number(mode.fit.zeta_std) + ", matrix pencil " + format_number(mode.alt.zeta) + " +- " +
+                              format_number(mode.alt.zeta_std) + " (more than " + format_number(options.disagreement_factor) +
                               "x their combined uncertainty)");
     for (const auto& w : mode.warnings) run.warnings.push_back(mode.name + ": " + w);
     run.modes.push_back(std::move(mode));
@@ -250,7 +250,7 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
       missing += (missing.empty() ? "" : ", ") + options.names[m];
     std::string weaker;
     for (const auto& p : run.rejected_peaks)
-      weaker += (weaker.empty() ? "" : ", ") + format(p.peak.frequency_hz) + " Hz (" + format(p.peak.relative_psd) + ")";
+      weaker += (weaker.empty() ? "" : ", ") + format_number(p.peak.frequency_hz) + " Hz (" + format_number(p.peak.relative_psd) + ")";
     run.warnings.push_back("no significant peak for " + missing + " (a single-mode impulse barely excites the other "
                            "mode)" + (weaker.empty() ? "" : "; weaker peaks, PSD relative to the strongest: " + weaker +
                                                                  ": see --min-peak"));
@@ -287,7 +287,7 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
   const auto& fm = report.flow.modes;
   const auto list = [](const std::vector<ModeResult>& modes) {
     std::string s;
-    for (const auto& m : modes) s += (s.empty() ? "" : ", ") + format(m.band.peak_hz);
+    for (const auto& m : modes) s += (s.empty() ? "" : ", ") + format_number(m.band.peak_hz);
     return s + " Hz";
   };
   std::vector<bool> flow_used(fm.size(), false);
@@ -300,8 +300,8 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
                                      std::abs(fm[match].band.peak_hz - vm[m].band.peak_hz)))
         match = k;
     if (match == fm.size()) {
-      const std::string what = "no flow mode in the vacuum " + vm[m].name + " band " + format(vm[m].band.low_hz) +
-                               "-" + format(vm[m].band.high_hz) + " Hz (flow run " + report.flow.source + " has " +
+      const std::string what = "no flow mode in the vacuum " + vm[m].name + " band " + format_number(vm[m].band.low_hz) +
+                               "-" + format_number(vm[m].band.high_hz) + " Hz (flow run " + report.flow.source + " has " +
                                list(fm) + ")";
       const bool named = std::any_of(options.names.begin(), options.names.end(),
                                      [&](const std::string& n) { return n == vm[m].name; });
@@ -320,8 +320,8 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     // The second pass rests on that: first-pass amplitudes far apart mean different impulses (or a poor fit).
     const double spread = std::abs(d.vacuum.fit.amplitude - d.flow.fit.amplitude) / d.amplitude_fixed;
     if (spread > options.amplitude_mismatch)
-      d.warnings.push_back("first-pass amplitudes differ by " + format(std::round(100 * spread)) +
-                           " % (vacuum " + format(d.vacuum.fit.amplitude) + ", flow " + format(d.flow.fit.amplitude) +
+      d.warnings.push_back("first-pass amplitudes differ by " + format_number(std::round(100 * spread)) +
+                           " % (vacuum " + format_number(d.vacuum.fit.amplitude) + ", flow " + format_number(d.flow.fit.amplitude) +
                            "): the fixed-A second pass assumes the same impulse in both runs (paper p. 8)");
     d.vacuum_fixed = fit_envelope_fixed_amplitude(d.vacuum.fit_extrema, d.vacuum.fit.omega_n, d.amplitude_fixed);
     d.flow_fixed = fit_envelope_fixed_amplitude(d.flow.fit_extrema, d.flow.fit.omega_n, d.amplitude_fixed);
@@ -332,9 +332,9 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     const double combined =
         std::hypot(d.zeta_aero_std, std::isfinite(d.zeta_aero_alt_std) ? d.zeta_aero_alt_std : 0.0);
     if (std::abs(d.zeta_aero - d.zeta_aero_alt) > options.disagreement_factor * combined)
-      d.warnings.push_back("zeta_a estimates disagree: two-pass envelope " + format(d.zeta_aero) + " +- " +
-                           format(d.zeta_aero_std) + ", matrix pencil " + format(d.zeta_aero_alt) + " +- " +
-                           format(d.zeta_aero_alt_std));
+      d.warnings.push_back("zeta_a estimates disagree: two-pass envelope " + format_number(d.zeta_aero) + " +- " +
+                           format_number(d.zeta_aero_std) + ", matrix pencil " + format_number(d.zeta_aero_alt) + " +- " +
+                           format_number(d.zeta_aero_alt_std));
     for (const auto& w : d.warnings) report.warnings.push_back(d.name + ": " + w);
     report.modes.push_back(std::move(d));
   }
@@ -356,15 +356,15 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
   // Where the estimators disagree by more than their uncertainties, say so.
   for (auto& d : report.modes) {
     if (disagree(d.zeta_aero_iw, d.zeta_aero_iw_std, d.zeta_aero, d.zeta_aero_std, options.disagreement_factor))
-      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format(d.zeta_aero_iw) + " +- " +
-                                format(d.zeta_aero_iw_std) + " and from the two-pass envelope " + format(d.zeta_aero) +
-                                " +- " + format(d.zeta_aero_std) + " differ by more than " +
-                                format(options.disagreement_factor) + "x their combined uncertainty");
+      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format_number(d.zeta_aero_iw) + " +- " +
+                                format_number(d.zeta_aero_iw_std) + " and from the two-pass envelope " + format_number(d.zeta_aero) +
+                                " +- " + format_number(d.zeta_aero_std) + " differ by more than " +
+                                format_number(options.disagreement_factor) + "x their combined uncertainty");
     if (disagree(d.zeta_aero_iw, d.zeta_aero_iw_std, d.zeta_aero_alt, d.zeta_aero_alt_std, options.disagreement_factor))
-      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format(d.zeta_aero_iw) + " +- " +
-                                format(d.zeta_aero_iw_std) + " and from the matrix pencil " + format(d.zeta_aero_alt) +
-                                " +- " + format(d.zeta_aero_alt_std) + " differ by more than " +
-                                format(options.disagreement_factor) + "x their combined uncertainty");
+      report.warnings.push_back(d.name + ": zeta_a from the interface work " + format_number(d.zeta_aero_iw) + " +- " +
+                                format_number(d.zeta_aero_iw_std) + " and from the matrix pencil " + format_number(d.zeta_aero_alt) +
+                                " +- " + format_number(d.zeta_aero_alt_std) + " differ by more than " +
+                                format_number(options.disagreement_factor) + "x their combined uncertainty");
   }
   // zeta_a scaled to the paper's blade (issue 12): x A_paper / A_ours at the paper's 5 N impulse.
   report.impulse_force_n = impulse_force_of(flow);
@@ -374,8 +374,8 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
                            "metadata and no run.json parameters.impulse.force_n)");
   } else {
     if (std::isfinite(report.vacuum_impulse_force_n) && report.vacuum_impulse_force_n != report.impulse_force_n)
-      report.warnings.push_back("impulse force differs: vacuum " + format(report.vacuum_impulse_force_n) +
-                                " N, flow " + format(report.impulse_force_n) +
+      report.warnings.push_back("impulse force differs: vacuum " + format_number(report.vacuum_impulse_force_n) +
+                                " N, flow " + format_number(report.impulse_force_n) +
                                 " N (the two-pass fit assumes the same impulse, paper p. 8)");
     std::string impulse;
     if (const auto it = flow.metadata.find("impulse_mode"); it != flow.metadata.end()) impulse = it->second;
@@ -391,12 +391,12 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
       d.zeta_aero_iw_scaled = d.zeta_aero_iw * d.mass_scale;
     }
     report.notes.push_back("zeta_a scaled to the paper's blade = zeta_a x A_paper / A_ours, A_ours = flow first-pass A "
-                           "x 5 N / " + format(report.impulse_force_n) + " N (the impulse of the flow run; the paper's "
+                           "x 5 N / " + format_number(report.impulse_force_n) + " N (the impulse of the flow run; the paper's "
                            "is 5 N, p. 6): the same aerodynamic damping force on a blade of the paper's modal mass");
   }
   for (std::size_t k = 0; k < fm.size(); ++k)
     if (!flow_used[k])
-      report.warnings.push_back("flow " + fm[k].name + " (" + format(fm[k].band.peak_hz) +
+      report.warnings.push_back("flow " + fm[k].name + " (" + format_number(fm[k].band.peak_hz) +
                                 " Hz) matches no vacuum mode: skipped");
   if (report.modes.empty())
     throw AnalysisError("cannot match modes: vacuum run " + report.vacuum.source + " has " + list(vm) +

@@ -136,4 +136,7 @@ double impulse_force_of(const Series& series);
 /// mode whose spectral peak lies in its band; an unmatched mode is a warning, or an AnalysisError if it is named.
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options = {});
 
+/// A number as the warnings of the analyses print it (the stream's default: six significant digits).
+std::string format_number(double v);
+
 }  // namespace tamale::post

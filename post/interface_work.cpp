@@ -54,12 +54,6 @@
 namespace tamale::post {
 namespace {
 
-std::string format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 bool has_metadata_flow(const Series& s) {
   const auto it = s.metadata.find("medium");
   return it != s.metadata.end() && it->second.find("flow") != std::string::npos;
@@ -223,15 +217,15 @@ InterfaceWorkEstimate estimate_interface_work(const std::vector<double>& t, doub
   const double lo = t.front() + margin, hi = t.back() - margin;
   double a = window_begin, b = window_end;
   if (a < lo || b > hi) {
-    est.warnings.push_back("interface-work window " + format(a) + ":" + format(b) + " s clipped to " +
-                           format(std::max(a, lo)) + ":" + format(std::min(b, hi)) +
-                           " s (the smoothing needs " + format(margin) + " s at the record's ends)");
+    est.warnings.push_back("interface-work window " + format_number(a) + ":" + format_number(b) + " s clipped to " +
+                           format_number(std::max(a, lo)) + ":" + format_number(std::min(b, hi)) +
+                           " s (the smoothing needs " + format_number(margin) + " s at the record's ends)");
     a = std::max(a, lo);
     b = std::min(b, hi);
   }
   if (!(b - a >= 2 * longest))
-    throw AnalysisError("interface work: window " + format(a) + ":" + format(b) + " s shorter than two periods (" +
-                        format(2 * longest) + " s)");
+    throw AnalysisError("interface work: window " + format_number(a) + ":" + format_number(b) + " s shorter than two periods (" +
+                        format_number(2 * longest) + " s)");
   const auto index_of = [&](double time) {
     return static_cast<std::size_t>(std::clamp(std::llround((time - t.front()) / dt), 0LL, static_cast<long long>(n - 1)));
   };
@@ -297,10 +291,10 @@ InterfaceWorkEstimate estimate_interface_work(const std::vector<double>& t, doub
     m.energy_integral = full.energy_integral[k];
     m.energy_lost = m.zeta * m.energy_integral;
     if (!(m.beta > 0))
-      est.warnings.push_back(m.name + ": fitted modal energy factor beta = " + format(m.beta) +
+      est.warnings.push_back(m.name + ": fitted modal energy factor beta = " + format_number(m.beta) +
                              " J/m^2 <= 0: the blade energy does not follow this mode's envelope");
     if (!(m.zeta > 0))
-      est.warnings.push_back(m.name + ": interface-work zeta_a = " + format(m.zeta) +
+      est.warnings.push_back(m.name + ": interface-work zeta_a = " + format_number(m.zeta) +
                              " <= 0: the air feeds this mode (or the work is dominated by something else)");
     est.modes.push_back(m);
   }
@@ -309,7 +303,7 @@ InterfaceWorkEstimate estimate_interface_work(const std::vector<double>& t, doub
   est.work_fit_rms = full.work_rms;
   if (full.energy_rms > 0.1)
     est.warnings.push_back("the filtered modes explain the blade's vibration energy only to " +
-                           format(std::round(1000 * full.energy_rms) / 10) +
+                           format_number(std::round(1000 * full.energy_rms) / 10) +
                            " % rms (static deflection still changing, or energy in modes not analysed)");
   est.t.assign(t.begin() + static_cast<std::ptrdiff_t>(i0), t.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
   est.energy.assign(vib.begin() + static_cast<std::ptrdiff_t>(i0), vib.begin() + static_cast<std::ptrdiff_t>(i1 + 1));
@@ -348,8 +342,8 @@ InterfaceWorkEstimate estimate_interface_work(const Series& series, const ModesR
     // of a short or beating record can miss half-cycles).
     double f = m.frequency.frequency_hz;
     if (!(f >= m.band.low_hz && f < m.band.high_hz)) {
-      frequency_notes.push_back(m.name + ": omega from the spectral peak " + format(m.band.peak_hz) +
-                                " Hz (the extrema frequency " + format(f) + " Hz lies outside the band)");
+      frequency_notes.push_back(m.name + ": omega from the spectral peak " + format_number(m.band.peak_hz) +
+                                " Hz (the extrema frequency " + format_number(f) + " Hz lies outside the band)");
       f = m.band.peak_hz;
     }
     modes.push_back({m.name, 2 * std::numbers::pi * f, m.response});
@@ -367,8 +361,8 @@ InterfaceWorkEstimate estimate_interface_work(const Series& series, const ModesR
                                 modes, a, b, options);
   est.warnings.insert(est.warnings.begin(), frequency_notes.begin(), frequency_notes.end());
   est.energy_columns = twice_kinetic ? "2 x " + columns->kinetic : columns->kinetic + " + " + columns->strain;
-  est.note = "from interface_work and " + est.energy_columns + " over " + format(est.window_begin) + ":" +
-             format(est.window_end) + " s";
+  est.note = "from interface_work and " + est.energy_columns + " over " + format_number(est.window_begin) + ":" +
+             format_number(est.window_end) + " s";
   return est;
 }
 
