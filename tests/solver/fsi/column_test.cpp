@@ -12,9 +12,8 @@
 #include <unistd.h>
 
 #include "post/column_exact.hpp"
-#include "post/envelope_fit.hpp"
-#include "post/extrema.hpp"
 #include "post/series.hpp"
+#include "tests/solver/fsi/column_fit.hpp"
 
 namespace {
 
@@ -46,20 +45,9 @@ tamale::post::ColumnProblem problem(const Solid& s, bool open) {
   return p;
 }
 
-struct Fit {
-  double frequency_hz, decay_per_s, zeta;
-};
-
-// The paper's estimator (p. 8): the extrema of the interface displacement, the frequency from their mean spacing, the
-// decay from a least-squares exponential envelope (post/extrema.hpp, post/envelope_fit.hpp).
-Fit fit(const std::string& dir) {
-  const tamale::post::Series s = tamale::post::read_series(dir);
-  const auto& x = s.column("interface_x");
-  const auto ext = tamale::post::find_extrema(x, s.t.front(), s.t[1] - s.t[0], s.t.front(), s.t.back());
-  const double f = tamale::post::frequency_from_extrema(ext).frequency_hz;
-  const auto env = tamale::post::fit_envelope(ext, 2 * M_PI * f);
-  return {f, env.zeta * env.omega_n, env.zeta};
-}
+using Fit = tamale::test::ColumnFit;
+// The paper's estimator on the interface displacement (column_fit.hpp).
+Fit fit(const std::string& dir) { return tamale::test::fit_interface(dir); }
 
 void expect_open(const std::string& name, const Solid& solid) {
   const auto exact = tamale::post::column_first_mode(problem(solid, true));
@@ -96,7 +84,6 @@ TEST(ColumnInDuct, ClosedEndDoesNotDampAndShiftsTheFrequency) {
 }
 
 TEST(ColumnInDuct, NonMatchingSlideSurfaceGivesTheMatchingAnswer) {
-  const auto exact = tamale::post::column_first_mode(problem(kMid, true));
   const Fit one = fit(run("cross1", kMid, ""));
   for (int cross : {2, 3}) {
     const Fit got = fit(run("cross" + std::to_string(cross), kMid, "--set column.cross_elements=" + std::to_string(cross)));

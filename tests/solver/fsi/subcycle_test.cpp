@@ -15,9 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "post/column_exact.hpp"
-#include "post/envelope_fit.hpp"
-#include "post/extrema.hpp"
 #include "post/series.hpp"
+#include "tests/solver/fsi/column_fit.hpp"
 
 namespace {
 
@@ -48,19 +47,9 @@ std::string slurp(const std::string& path) {
 
 nlohmann::json coupled_json(const std::string& dir) { return nlohmann::json::parse(slurp(dir + "/run.json"))["coupled"]; }
 
-struct Fit {
-  double frequency_hz, decay_per_s;
-};
-
-// The paper's estimator (p. 8), as column_test.cpp: extrema of the interface displacement, exponential envelope.
-Fit fit(const std::string& dir) {
-  const tamale::post::Series s = tamale::post::read_series(dir);
-  const auto& x = s.column("interface_x");
-  const auto ext = tamale::post::find_extrema(x, s.t.front(), s.t[1] - s.t[0], s.t.front(), s.t.back());
-  const double f = tamale::post::frequency_from_extrema(ext).frequency_hz;
-  const auto env = tamale::post::fit_envelope(ext, 2 * M_PI * f);
-  return {f, env.zeta * env.omega_n};
-}
+using Fit = tamale::test::ColumnFit;
+// The paper's estimator on the interface displacement (column_fit.hpp).
+Fit fit(const std::string& dir) { return tamale::test::fit_interface(dir); }
 
 // The column with r = 0.041 (column_test.cpp's middle ratio): its solid 2, 4 and 8 times finer than the gas's step
 // needs (40, 80, 160 solid elements), subcycled against the single step on the same mesh and against the exact
