@@ -21,16 +21,19 @@ std::string window_text(const Window& w) { return format_number(w.begin) + ":" +
 // The paper's Table 4 amplitude for a mode: by name (bending, torsion); an unnamed mode by the run's impulse when it
 // excites one mode and one was found, else by frequency order (mode 1 first bending, mode 2 first torsion).
 double paper_amplitude_of(const std::string& name, std::size_t index, std::size_t count, const std::string& impulse,
-                          std::string& how) {
+                          std::string& how, bool& torsion) {
+  torsion = name == "torsion";
   if (name == "bending") return kPaperAmplitudeBendingM;
   if (name == "torsion") return kPaperAmplitudeTorsionM;
   if (count == 1 && (impulse == "bending" || impulse == "torsion")) {
     how = name + " taken as the " + impulse + " mode (the run's impulse_mode, one mode found)";
+    torsion = impulse == "torsion";
     return impulse == "bending" ? kPaperAmplitudeBendingM : kPaperAmplitudeTorsionM;
   }
   if (index < 2) {
     how = name + " taken as the first " + std::string(index == 0 ? "bending" : "torsion") +
           " mode by frequency order (name the modes with --names bending,torsion)";
+    torsion = index == 1;
     return index == 0 ? kPaperAmplitudeBendingM : kPaperAmplitudeTorsionM;
   }
   return std::numeric_limits<double>::quiet_NaN();
@@ -279,6 +282,39 @@ double impulse_force_of(const Series& series) {
   return nan;
 }
 
+ImpulseForces impulse_forces_of(const Series& series) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  ImpulseForces f;
+  f.bending = impulse_force_of(series);
+  if (const auto it = series.metadata.find("impulse_mode"); it != series.metadata.end()) f.mode = it->second;
+  bool torsion_known = false;
+  if (series.metadata.count("impulse_torsion_force_n")) {
+    torsion_known = true;
+    try {
+      f.torsion = series.metadata_number("impulse_torsion_force_n");
+    } catch (const InputError&) {
+      f.torsion = nan;
+    }
+  }
+  if (!torsion_known || f.mode.empty()) {
+    std::ifstream in(series.source.parent_path() / "run.json");
+    if (in) {
+      try {
+        const auto j = nlohmann::json::parse(in);
+        const auto& im = j.at("parameters").at("impulse");
+        if (f.mode.empty() && im.contains("mode") && im.at("mode").is_string()) f.mode = im.at("mode").get<std::string>();
+        if (!torsion_known && im.contains("torsion_force_n") && im.at("torsion_force_n").is_number()) {
+          f.torsion = im.at("torsion_force_n").get<double>();
+          torsion_known = true;
+        }
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+  }
+  if (!torsion_known) f.torsion = f.bending;  // impulse.torsion_force_n defaults to impulse.force_n
+  return f;
+}
+
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options) {
   DampingReport report;
   report.vacuum = analyse_modes(vacuum, options);
@@ -366,33 +402,50 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
                                 " +- " + format_number(d.zeta_aero_alt_std) + " differ by more than " +
                                 format_number(options.disagreement_factor) + "x their combined uncertainty");
   }
-  // zeta_a scaled to the paper's blade (issue 12): x A_paper / A_ours at the paper's 5 N impulse.
-  report.impulse_force_n = impulse_force_of(flow);
-  report.vacuum_impulse_force_n = impulse_force_of(vacuum);
-  if (!std::isfinite(report.impulse_force_n) || !(report.impulse_force_n > 0)) {
-    report.notes.push_back("zeta_a scaled to the paper's blade: n/a (the flow history has no '# impulse_force_n:' "
-                           "metadata and no run.json parameters.impulse.force_n)");
-  } else {
-    if (std::isfinite(report.vacuum_impulse_force_n) && report.vacuum_impulse_force_n != report.impulse_force_n)
-      report.warnings.push_back("impulse force differs: vacuum " + format_number(report.vacuum_impulse_force_n) +
-                                " N, flow " + format_number(report.impulse_force_n) +
-                                " N (the two-pass fit assumes the same impulse, paper p. 8)");
-    std::string impulse;
-    if (const auto it = flow.metadata.find("impulse_mode"); it != flow.metadata.end()) impulse = it->second;
-    for (std::size_t m = 0; m < report.modes.size(); ++m) {
-      auto& d = report.modes[m];
-      std::string how;
-      d.paper_amplitude = paper_amplitude_of(d.name, m, report.modes.size(), impulse, how);
-      if (!how.empty()) report.notes.push_back("paper A: " + how);
-      d.amplitude_at_paper_impulse = d.flow.fit.amplitude * kPaperImpulseForceN / report.impulse_force_n;
-      d.mass_scale = d.paper_amplitude / d.amplitude_at_paper_impulse;
-      d.zeta_aero_scaled = d.zeta_aero * d.mass_scale;
-      d.zeta_aero_alt_scaled = d.zeta_aero_alt * d.mass_scale;
-      d.zeta_aero_iw_scaled = d.zeta_aero_iw * d.mass_scale;
+  // zeta_a scaled to the paper's blade (issue 12): x A_paper / A_ours at the paper's 5 N impulse, each mode by the
+  // force of the term of eqs. (20)-(21) that loads it (a torsion-only impulse has no bending force acting).
+  report.flow_impulse = impulse_forces_of(flow);
+  report.vacuum_impulse = impulse_forces_of(vacuum);
+  const ImpulseForces& fi = report.flow_impulse;
+  const ImpulseForces& vi = report.vacuum_impulse;
+  {
+    const bool bending_acts = fi.mode != "torsion", torsion_acts = fi.mode == "torsion" || fi.mode == "both";
+    std::string differs;
+    auto compare = [&](const char* term, double v, double f) {
+      if (std::isfinite(v) && std::isfinite(f) && v != f)
+        differs += std::string(differs.empty() ? "" : "; ") + term + " force: vacuum " + format_number(v) + " N, flow " +
+                   format_number(f) + " N";
+    };
+    if (!vi.mode.empty() && !fi.mode.empty() && vi.mode != fi.mode)
+      differs = "impulse mode: vacuum " + vi.mode + ", flow " + fi.mode;
+    if (bending_acts) compare("bending", vi.bending, fi.bending);
+    if (torsion_acts) compare("torsion", vi.torsion, fi.torsion);
+    if (!differs.empty())
+      report.warnings.push_back("impulse differs (" + differs + "): the two-pass fit assumes the same impulse, paper p. 8");
+  }
+  for (std::size_t m = 0; m < report.modes.size(); ++m) {
+    auto& d = report.modes[m];
+    std::string how;
+    bool torsion = false;
+    d.paper_amplitude = paper_amplitude_of(d.name, m, report.modes.size(), fi.mode, how, torsion);
+    d.scaling_force_n = fi.loading(torsion);
+    if (!std::isfinite(d.scaling_force_n) || !(d.scaling_force_n > 0)) {
+      report.notes.push_back(d.name + ": zeta_a scaled to the paper's blade: n/a (the flow run's impulse force for this "
+                             "mode is not known: no '# impulse_force_n:' / '# impulse_torsion_force_n:' metadata and no "
+                             "run.json parameters.impulse)");
+      continue;
     }
-    report.notes.push_back("zeta_a scaled to the paper's blade = zeta_a x A_paper / A_ours, A_ours = flow first-pass A "
-                           "x 5 N / " + format_number(report.impulse_force_n) + " N (the impulse of the flow run; the paper's "
-                           "is 5 N, p. 6): the same aerodynamic damping force on a blade of the paper's modal mass");
+    if (!how.empty()) report.notes.push_back("paper A: " + how);
+    d.amplitude_at_paper_impulse = d.flow.fit.amplitude * kPaperImpulseForceN / d.scaling_force_n;
+    d.mass_scale = d.paper_amplitude / d.amplitude_at_paper_impulse;
+    d.zeta_aero_scaled = d.zeta_aero * d.mass_scale;
+    d.zeta_aero_alt_scaled = d.zeta_aero_alt * d.mass_scale;
+    d.zeta_aero_iw_scaled = d.zeta_aero_iw * d.mass_scale;
+    report.notes.push_back(d.name + ": zeta_a scaled to the paper's blade = zeta_a x A_paper / A_ours, A_ours = flow "
+                           "first-pass A x 5 N / " + format_number(d.scaling_force_n) + " N (the flow run's " +
+                           (fi.mode == "torsion" || (fi.mode == "both" && torsion) ? "torsion" : "bending") +
+                           " force, eqs. (20)-(21); the paper's is 5 N, p. 6): the same aerodynamic damping force on a "
+                           "blade of the paper's modal mass");
   }
   for (std::size_t k = 0; k < fm.size(); ++k)
     if (!flow_used[k])

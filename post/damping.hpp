@@ -87,6 +87,20 @@ struct ModesReport {
 /// peak is found or no mode survives; InputError for a missing column.
 ModesReport analyse_modes(const Series& series, const AnalysisOptions& options = {});
 
+/// The impulse a run was given (eqs. 20-21): which terms act (mode: bending, torsion, both, none; empty when unknown)
+/// and their forces [N].
+struct ImpulseForces {
+  std::string mode;
+  double bending = std::numeric_limits<double>::quiet_NaN();
+  double torsion = std::numeric_limits<double>::quiet_NaN();
+  /// The force of the term that loads a mode of this kind (torsion or not): the only term when the impulse has one.
+  double loading(bool torsion_mode) const {
+    if (mode == "torsion") return torsion;
+    if (mode == "both") return torsion_mode ? torsion : bending;
+    return bending;
+  }
+};
+
 struct DampingMode {
   std::string name;
   ModeResult vacuum, flow;             ///< first pass (A, zeta free) of each run
@@ -103,8 +117,10 @@ struct DampingMode {
   /// Scaled to the paper's blade (issue 12): at equal impulse and equal aerodynamic damping force, zeta scales as
   /// 1/(modal mass), and the modal mass as 1/A (A = impulse/(m omega), zeta = c/(2 m omega) = c A/(2 impulse)). So
   /// zeta on the paper's blade = zeta_ours * A_paper / A_ours, A_ours the flow run's first-pass A at the paper's
-  /// 5 N impulse (A * 5 N / impulse_force_n). NaN when the impulse force or the mode's paper A is unknown.
+  /// 5 N impulse (A * 5 N / F, F the force of eqs. (20)-(21) that loads this mode: impulse_force_n for the bending
+  /// term, impulse_torsion_force_n for the torsion term). NaN when that force or the mode's paper A is unknown.
   double paper_amplitude = std::numeric_limits<double>::quiet_NaN();             ///< [m]
+  double scaling_force_n = std::numeric_limits<double>::quiet_NaN();             ///< F [N]
   double amplitude_at_paper_impulse = std::numeric_limits<double>::quiet_NaN();  ///< A_ours [m]
   double mass_scale = std::numeric_limits<double>::quiet_NaN();                  ///< A_paper / A_ours
   double zeta_aero_scaled = std::numeric_limits<double>::quiet_NaN();
@@ -117,8 +133,7 @@ struct DampingReport {
   ModesReport vacuum, flow;
   std::vector<DampingMode> modes;      ///< matched by frequency order, sorted by frequency
   InterfaceWorkEstimate interface_work;///< the flow run's third estimate (per mode in modes[].zeta_aero_iw)
-  double impulse_force_n = std::numeric_limits<double>::quiet_NaN();         ///< flow run's, NaN if unknown
-  double vacuum_impulse_force_n = std::numeric_limits<double>::quiet_NaN();  ///< vacuum run's, NaN if unknown
+  ImpulseForces flow_impulse, vacuum_impulse;  ///< each run's impulse (eqs. 20-21), NaN forces where unknown
   std::vector<std::string> notes;      ///< how the scaled zeta_a was obtained or why it is missing
   std::vector<std::string> warnings;
 };
@@ -131,6 +146,11 @@ inline constexpr double kPaperAmplitudeTorsionM = 0.0129e-2;
 /// A run's impulse force [N]: the history's `# impulse_force_n:` metadata, else run.json's parameters.impulse.force_n
 /// beside the history; NaN when neither is there (or not a finite number).
 double impulse_force_of(const Series& series);
+
+/// A run's whole impulse: mode and the forces of eq. (20)'s bending and eq. (21)'s torsion term, from the history's
+/// `# impulse_mode:`, `# impulse_force_n:` and `# impulse_torsion_force_n:` metadata, else run.json's
+/// parameters.impulse; the torsion force defaults to the bending force (impulse.torsion_force_n's default).
+ImpulseForces impulse_forces_of(const Series& series);
 
 /// The two-pass damping of the paper (p. 8) for every mode found in both runs. A vacuum mode is matched by the flow
 /// mode whose spectral peak lies in its band; an unmatched mode is a warning, or an AnalysisError if it is named.

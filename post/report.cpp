@@ -253,6 +253,7 @@ nlohmann::json damping_json(const DampingReport& r) {
         {"zeta_aero_scaled", finite(m.zeta_aero_scaled)},
         {"zeta_aero_alt_scaled", finite(m.zeta_aero_alt_scaled)},
         {"zeta_aero_interface_work_scaled", finite(m.zeta_aero_iw_scaled)},
+        {"scaling_force_n", finite(m.scaling_force_n)},
         {"first_pass", {{"vacuum", mode_json(m.vacuum)}, {"flow", mode_json(m.flow)}}},
         {"warnings", m.warnings},
     });
@@ -271,8 +272,12 @@ nlohmann::json damping_json(const DampingReport& r) {
           {"flow", r.flow.source},
           {"modes", modes},
           {"interface_work", interface_work},
-          {"impulse_force_n", finite(r.impulse_force_n)},
-          {"vacuum_impulse_force_n", finite(r.vacuum_impulse_force_n)},
+          {"impulse_mode", r.flow_impulse.mode},
+          {"impulse_force_n", finite(r.flow_impulse.bending)},
+          {"impulse_torsion_force_n", finite(r.flow_impulse.torsion)},
+          {"vacuum_impulse_mode", r.vacuum_impulse.mode},
+          {"vacuum_impulse_force_n", finite(r.vacuum_impulse.bending)},
+          {"vacuum_impulse_torsion_force_n", finite(r.vacuum_impulse.torsion)},
           {"notes", r.notes},
           {"warnings", r.warnings}};
 }

@@ -254,7 +254,7 @@ TEST(InterfaceWork, DampingPairReportsThirdEstimateScaledAndDisagreement) {
   const auto rep = analyse_damping(vac, flow_c.series(), options);
   ASSERT_TRUE(rep.interface_work.available);
   ASSERT_EQ(rep.modes.size(), 2U);
-  EXPECT_DOUBLE_EQ(rep.impulse_force_n, 2.5);
+  EXPECT_DOUBLE_EQ(rep.flow_impulse.bending, 2.5);
   for (std::size_t k = 0; k < 2; ++k) {
     const auto& d = rep.modes[k];
     std::printf("%-8s envelope %.6f +- %.2g  pencil %.6f +- %.2g  interface work %.6f +- %.2g  scaled x%.4g: %.6f\n",
@@ -280,6 +280,48 @@ TEST(InterfaceWork, DampingPairReportsThirdEstimateScaledAndDisagreement) {
   const auto bad = analyse_damping(vac, twice.series(), options);
   EXPECT_TRUE(mentions(bad, "bending: zeta_a from the interface work"));
   EXPECT_TRUE(mentions(bad, "torsion: zeta_a from the interface work"));
+}
+
+TEST(InterfaceWork, EachModeIsScaledByTheForceOfTheImpulseTermThatLoadsIt) {
+  // Eqs. (20)-(21): the bending term's force loads the bending mode, the torsion term's the torsion mode. A combined
+  // impulse of 2.5 N bending and 0.5 N torsion: A at 5 N is 2 A (bending) and 10 A (torsion). A torsion-only pair whose
+  // (idle) bending force differs between the runs is no impulse mismatch; a differing torsion force is.
+  const auto mentions = [](const DampingReport& r, const std::string& what) {
+    for (const auto& w : r.warnings)
+      if (w.find(what) != std::string::npos) return true;
+    return false;
+  };
+  Coupled vac_c = two_modes();
+  for (auto& m : vac_c.modes) m.zeta_a = 0;
+  Coupled flow_c = two_modes();
+  flow_c.impulse_force_n = 2.5;
+  AnalysisOptions options;
+  options.names = {"bending", "torsion"};
+  Series vac = vac_c.series();
+  vac.metadata["medium"] = "vacuum";
+  Series flow = flow_c.series();
+  for (Series* s : {&vac, &flow}) {
+    s->metadata["impulse_mode"] = "both";
+    s->metadata["impulse_force_n"] = "2.5";
+    s->metadata["impulse_torsion_force_n"] = "0.5";
+  }
+  const auto both = analyse_damping(vac, flow, options);
+  ASSERT_EQ(both.modes.size(), 2U);
+  EXPECT_DOUBLE_EQ(both.modes[0].scaling_force_n, 2.5);
+  EXPECT_DOUBLE_EQ(both.modes[1].scaling_force_n, 0.5);
+  EXPECT_DOUBLE_EQ(both.modes[0].amplitude_at_paper_impulse, 2 * both.modes[0].flow.fit.amplitude);
+  EXPECT_DOUBLE_EQ(both.modes[1].amplitude_at_paper_impulse, 10 * both.modes[1].flow.fit.amplitude);
+  EXPECT_FALSE(mentions(both, "impulse differs"));
+  for (Series* s : {&vac, &flow}) s->metadata["impulse_mode"] = "torsion";
+  vac.metadata["impulse_force_n"] = "5";  // not acting: torsion only
+  const auto torsion = analyse_damping(vac, flow, options);
+  EXPECT_DOUBLE_EQ(torsion.modes[0].scaling_force_n, 0.5);  // a torsion impulse loads every mode it excites
+  EXPECT_FALSE(mentions(torsion, "impulse differs"));
+  vac.metadata["impulse_torsion_force_n"] = "1";
+  EXPECT_TRUE(mentions(analyse_damping(vac, flow, options), "torsion force: vacuum 1 N, flow 0.5 N"));
+  // A history without the torsion key (older runs): the torsion force is the bending force, the key's default.
+  flow.metadata.erase("impulse_torsion_force_n");
+  EXPECT_DOUBLE_EQ(impulse_forces_of(flow).torsion, 2.5);
 }
 
 TEST(InterfaceWork, CompareMapsTheBladeEnergiesBetweenVacuumAndFlow) {
