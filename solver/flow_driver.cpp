@@ -189,6 +189,8 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     bc.outflow.faces = mesh_.face_sets.at(f.outflow_faces);
     bc.outflow.pressure = f.outflow_pressure;
     bc.outflow.reflective = f.outflow_reflective;
+    if (f.outflow_backflow == "total_pressure") bc.outflow.backflow = OutflowBackflow::TotalPressure;
+    bc.outflow.backflow_energy = f.outflow_backflow_energy;
   }
   if (column && f.column.far_end == "open") {  // a plane wave leaves without reflection (inflow_outflow.hpp)
     bc.outflow.faces = mesh_.face_sets.at("far_end");

@@ -36,6 +36,11 @@ struct GhostState {
   /// Optional, per element (read for elements on inflow faces): the ghost density and energy instead of the scalars
   /// (a non-reflecting inflow: the specified entropy at the boundary's own pressure).
   const double *density_of = nullptr, *energy_of = nullptr;
+  /// Outflow backflow (boundary.outflow.backflow = "total_pressure", boundary/inflow_outflow.hpp): > 0, the exit
+  /// pressure p_0, and e_0 = c_v T_0 of the air outside; air entering through an outflow face at u_n = u·n < 0 then
+  /// has T_b/T_0 = 1 − u_n²/(2γe_0), e_b = e_0 T_b/T_0 and ρ_b = p_0 (T_b/T_0)^(γ/(γ−1)) / ((γ−1)e_b), the
+  /// isentropic expansion from rest outside. 0: the donor element's own state.
+  double backflow_total_pressure = 0, backflow_energy = 0, gamma = 1.4;
 };
 
 /// Totals of one remap.

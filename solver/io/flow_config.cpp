@@ -154,6 +154,26 @@ FlowConfig read_flow_config(CaseReader& r, const StudyConfig& study) {
                             "match the inflow specification (reported in run.json)");
   c.consistency_time_s = r.number("boundary.outflow.consistency_time_s", 2e-4, 1e-12, 1e6, "s",
                                   "time constant of the consistency loop: dp_exit/dt = (p_spec - p_inflow) / tau");
+  c.outflow_backflow = r.choice("boundary.outflow.backflow", "none", {"none", "total_pressure"},
+                                "air entering through the outflow (u.n < 0). none: the static exit pressure held on the "
+                                "face, the element's own state enters (paper); total_pressure: the exit pressure is the "
+                                "entering air's total pressure: the face carries p_exit (T_b/T_0)^(gamma/(gamma-1)), "
+                                "T_b/T_0 = 1 - (u.n)^2/(2 c_p T_0) (~ p_exit - rho (u.n)^2/2), and the air enters at "
+                                "that state (solver/boundary/inflow_outflow.hpp)");
+  const double backflow_t0 = r.number("boundary.outflow.backflow_temperature", 0.0, 0, 1e5, "K",
+                                      "with backflow = total_pressure: total temperature T_0 of the air outside the "
+                                      "exit (0: the temperature of the boundary.inflow state, or of the initial "
+                                      "state without an inflow)");
+  if (c.outflow_backflow != "none" && c.outflow_faces.empty())
+    r.error("boundary.outflow.backflow", "needs boundary.outflow.faces (a column's open far end keeps its own outflow)");
+  if (backflow_t0 > 0 && c.outflow_backflow == "none")
+    r.error("boundary.outflow.backflow_temperature", "has no effect with boundary.outflow.backflow = \"none\"");
+  {  // e_0 = c_v T_0 = R T_0/(γ−1), or p/((γ−1)ρ) of the inflow (initial) state
+    const bool in = !c.inflow_faces.empty();
+    const double rho = in ? c.inflow_density : c.rho, p = in ? c.inflow_pressure : c.p;
+    c.outflow_backflow_energy = backflow_t0 > 0 ? c.gas_constant * backflow_t0 / (c.gamma - 1.0)
+                                                : (rho > 0 && p > 0 ? p / ((c.gamma - 1.0) * rho) : 0.0);
+  }
   if (c.consistency && (c.inflow_faces.empty() || c.outflow_faces.empty()))
     r.error("boundary.outflow.consistency", "needs both boundary.inflow.faces and boundary.outflow.faces");
   const std::vector<std::string> annulus_sets{"inflow", "outflow", "hub", "tip"};

@@ -72,6 +72,12 @@ struct FlowConfig {
   /// Harmonic disturbance of the inflow's axial (normal) velocity: u' sin(2π f t) [m/s], [Hz] (0: none).
   double inflow_perturbation = 0, inflow_perturbation_hz = 0;
   bool inflow_reflective = true, outflow_reflective = true;
+  /// boundary.outflow.backflow: "none" (the paper's held static pressure) or "total_pressure" (the exit pressure is
+  /// the total pressure of air entering through the outflow; solver/boundary/inflow_outflow.hpp, OutflowBackflow).
+  std::string outflow_backflow = "none";
+  /// c_v T_0 of the air outside the exit for the backflow (boundary.outflow.backflow_temperature, or the inflow's
+  /// (initial) state's p/((γ−1)ρ) when that is 0) [J/kg].
+  double outflow_backflow_energy = 0;
   /// The paper's exit-pressure consistency loop (p. 6): the exit pressure is driven until the mean density and energy
   /// of the inflow elements match the specified ones, dp_exit/dt = (p_spec − p_inflow_elements) / time constant.
   bool consistency = false;

@@ -462,6 +462,11 @@ bool LagrangeSolver::advance_ale() {
   const Inflow& in = flow_.boundaries.inflow;
   GhostState ghost{in.density, in.energy, in.active() ? in.ux.data() : nullptr, in.active() ? in.uy.data() : nullptr,
                    in.active() ? in.uz.data() : nullptr};
+  if (flow_.boundaries.outflow.active() && flow_.boundaries.outflow.backflow == OutflowBackflow::TotalPressure) {
+    ghost.backflow_total_pressure = flow_.boundaries.outflow.pressure;  // entering air: p_exit its total (advect.hpp)
+    ghost.backflow_energy = flow_.boundaries.outflow.backflow_energy;
+    ghost.gamma = flow_.blocks.front().material.gamma;
+  }
   if (in.active() && !in.reflective) {
     // Non-reflecting inflow: the entering air has the specified entropy at the boundary element's (Lagrangian)
     // pressure, ρ_g = ρ_in (p/p_in)^{1/γ}, e_g = p/((γ−1)ρ_g) ... (measured at M 0.5: R = −0.060 with ρ_in, e_in and
@@ -520,12 +525,26 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
   FlowBoundaries& bc = flow_.boundaries;
   ImpedanceNodes& imp = bc.impedance;
   std::fill(imp.k.begin(), imp.k.end(), 0.0);
-  auto load_faces = [&](const std::vector<FaceRef>& faces, double p_ref, bool impedance) {
+  // backflow (outflow, boundary.outflow.backflow = "total_pressure"; inflow_outflow.hpp): on a face with u·n < 0 the
+  // load is the entering air's isentropic static pressure p_b = p_exit (T_b/T_0)^(γ/(γ−1)), p_exit its total pressure.
+  auto load_faces = [&](const std::vector<FaceRef>& faces, double p_open, bool impedance, bool backflow) {
     for (const FaceRef& f : faces) {
       Index q[4];
       face_nodes(mesh_, f, q);
       double a[3];
       face_area_vector(at.x.data(), at.y.data(), at.z.data(), q, a);
+      const Index e = f.element;
+      const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+      double un = 0.0;  // the face's mean outward normal velocity
+      for (int j = 0; j < 4; ++j) un += 0.25 * (at.vx[q[j]] * a[0] + at.vy[q[j]] * a[1] + at.vz[q[j]] * a[2]) / area;
+      const double rho = elems_.mass[e] / st.volume[e];
+      const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
+      const double cs = flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
+      double p_ref = p_open;
+      if (backflow) {
+        const double gamma = flow_.blocks[g].material.gamma;
+        p_ref *= std::pow(backflow_temperature_ratio(gamma, bc.outflow.backflow_energy, un), gamma / (gamma - 1.0));
+      }
       for (int j = 0; j < 4; ++j) {
         n.fx[q[j]] -= 0.25 * p_ref * a[0];
         n.fy[q[j]] -= 0.25 * p_ref * a[1];
@@ -534,23 +553,11 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
         oly_[q[j]] -= 0.25 * p_ref * a[1];
         olz_[q[j]] -= 0.25 * p_ref * a[2];
       }
-      {  // Elements on an open face: the acoustic limit with c + |u·n| (measured: a pressure outlet at M 0.5 was
-         // unstable at CFL 0.9 on len/c, stable at 0.5; with this limit stable at CFL 0.9 up to M 0.9).
-        const Index e = f.element;
-        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-        double un = 0.0;
-        for (int j = 0; j < 4; ++j) un += 0.25 * (at.vx[q[j]] * a[0] + at.vy[q[j]] * a[1] + at.vz[q[j]] * a[2]) / area;
-        const double rho = elems_.mass[e] / st.volume[e];
-        const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
-        const double cs = flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
-        if (elems_.dt_limit[e] > 0.0 && cs > 0.0) elems_.dt_limit[e] *= cs / (cs + std::fabs(un));
-      }
+      // Elements on an open face: the acoustic limit with c + |u·n| (measured: a pressure outlet at M 0.5 was
+      // unstable at CFL 0.9 on len/c, stable at 0.5; with this limit stable at CFL 0.9 up to M 0.9).
+      if (elems_.dt_limit[e] > 0.0 && cs > 0.0) elems_.dt_limit[e] *= cs / (cs + std::fabs(un));
       if (impedance) {  // the ρc(u − u_ref)·n part: a damper per node, integrated in advance_velocities
-        const Index e = f.element;
-        const double rho = elems_.mass[e] / st.volume[e];
-        const int g = gas_block_of_[e] >= 0 ? gas_block_of_[e] : 0;
-        const double zc = rho * flow_.blocks[g].material.sound_speed(rho, -st.sxx[e]);
-        const double area = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+        const double zc = rho * cs;
         for (int j = 0; j < 4; ++j) {
           const Index m = bc.periodic.master_of.empty() ? q[j] : bc.periodic.master_of[q[j]];
           if (imp.entry_of[m] >= 0) imp.k[imp.entry_of[m]] += 0.25 * zc * area;
@@ -575,8 +582,10 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
   std::fill(olx_.begin(), olx_.end(), 0.0);
   std::fill(oly_.begin(), oly_.end(), 0.0);
   std::fill(olz_.begin(), olz_.end(), 0.0);
-  if (bc.inflow.active() && !bc.inflow.reflective) load_faces(bc.inflow.faces, bc.inflow.pressure, true);
-  if (bc.outflow.active()) load_faces(bc.outflow.faces, bc.outflow.pressure, !bc.outflow.reflective);
+  if (bc.inflow.active() && !bc.inflow.reflective) load_faces(bc.inflow.faces, bc.inflow.pressure, true, false);
+  if (bc.outflow.active())
+    load_faces(bc.outflow.faces, bc.outflow.pressure, !bc.outflow.reflective,
+               bc.outflow.backflow == OutflowBackflow::TotalPressure);
   const PeriodicLinks& p = bc.periodic;
   for (std::size_t k = 0; k < p.slave.size(); ++k) {
     const Index m = p.master[k], sl = p.slave[k];

@@ -6,3 +6,7 @@ target_link_libraries(tamale_fluid_cli PRIVATE tamale::solver)
 target_compile_definitions(tamale_fluid_cli PRIVATE TAMALE_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                            TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(tamale_fluid_cli tamale)
+# The outflow's backflow treatment (boundary.outflow.backflow): known answers on ducts, key validation.
+tamale_add_test(tamale_outflow_backflow verification outflow_backflow_test.cpp)
+target_link_libraries(tamale_outflow_backflow PRIVATE tamale::solver_io)
+target_compile_definitions(tamale_outflow_backflow PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
