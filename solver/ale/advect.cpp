@@ -75,6 +75,7 @@ Remapper::Remapper(const HexMesh& mesh, const std::vector<GasBlock>& blocks, Fac
   for (auto* v : {&mold_, &mnew_, &dpx_, &dpy_, &dpz_, &dk_, &kin_, &loss_, &uox_, &uoy_, &uoz_}) v->assign(nn, 0.0);
   face_dm_.assign(topo_.faces.size(), 0.0);
   face_de_.assign(topo_.faces.size(), 0.0);
+  face_dk_.assign(topo_.faces.size(), 0.0);
 }
 
 void Remapper::compute_dual_mass(const std::vector<double>& element_mass, std::vector<double>& out) const {
@@ -377,8 +378,11 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       for (int f = 0; f < 6; ++f) {
         const Index id = t.elem_face[6 * static_cast<std::size_t>(e) + f];
         const FaceTopology::Face& fc = t.faces[id];
-        if (fc.right >= 0 || fc.ghost == FaceGhost::Wall || fin[f] == 0.0) continue;
+        if (fc.right >= 0 || fc.ghost == FaceGhost::Wall) continue;
+        face_dk_[id] = 0.0;  // an open face belongs to this element alone: no other colour writes it
+        if (fin[f] == 0.0) continue;
         const double g = 0.25 * fin[f];
+        double dk_face = 0.0;
         for (int j = 0; j < 4; ++j) {
           const Index n = nd[hex8::kFaces[f][j]];
           double u[3] = {uox_[n], uoy_[n], uoz_[n]};
@@ -386,8 +390,11 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
           dpx_[n] += g * u[0];
           dpy_[n] += g * u[1];
           dpz_[n] += g * u[2];
-          dk_[n] += g * 0.5 * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+          const double dk = g * 0.5 * (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+          dk_[n] += dk;
+          dk_face += dk;
         }
+        face_dk_[id] = dk_face;
       }
     });
   }
@@ -462,12 +469,14 @@ RemapReport Remapper::finish(const double* vx, const double* vy, const double* v
                                          [&](Index id, std::array<double, 4>& acc) noexcept {
                                            const FaceTopology::Face& fc = t.faces[id];
                                            if (fc.right >= 0) return;
+                                           // energy: the internal energy of the face's mass (element) and the
+                                           // kinetic energy it carries to the face's nodes (dual mesh, E above)
                                            if (fc.ghost == FaceGhost::Inflow) {
                                              acc[0] += face_dm_[id];
-                                             acc[2] += face_de_[id];
+                                             acc[2] += face_de_[id] + face_dk_[id];
                                            } else if (fc.ghost == FaceGhost::Outflow) {
                                              acc[1] -= face_dm_[id];
-                                             acc[3] -= face_de_[id];
+                                             acc[3] -= face_de_[id] + face_dk_[id];
                                            }
                                          });
   r.mass_in = sums[0];

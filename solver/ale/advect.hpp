@@ -86,6 +86,7 @@ class Remapper {
   std::vector<double> grad_rho_, grad_en_;  // 3 per element, limited
   std::vector<double> vgrad_e_, vgrad_n_;   // 9 per element / node
   std::vector<double> face_dm_, face_de_;
+  std::vector<double> face_dk_;  ///< per open boundary face: the kinetic energy its mass brings to its nodes [J]
   std::vector<double> new_mass_, new_energy_, new_volume_;
   std::vector<double> mold_, mnew_, dpx_, dpy_, dpz_, dk_, kin_, loss_;
   std::vector<double> uox_, uoy_, uoz_;

@@ -96,6 +96,25 @@ TEST(CoupledPassage, ClosedPassageConservesEnergyAndExchangesNormalMomentumExact
   EXPECT_LT(worst_p, 1e-13);      // equal and opposite impulses, every step
 }
 
+TEST(CoupledPassage, OpenPassageClosesItsEnergyBalanceToRoundOff) {
+  // Through-flow at the design point: the air's total energy changes by what enters and leaves through the inflow
+  // and outflow planes, the internal energy of the mass that crosses them (element fluxes) and the kinetic energy it
+  // carries to the boundary nodes (the dual-mesh momentum fluxes), plus the work of the open boundaries' loads and the
+  // centripetal work; the blade exchanges its share through the slide surface. The kinetic part was once left out
+  // of energy_advected_in, and the balance drifted by about 6 J per ms (the relative kinetic energy falls through the
+  // rotor: about 2e4 J/kg of 0.29 kg/s).
+  const auto h = tamale::post::read_series(
+      run("open", " --threads 1 --set fsi.enabled=true --set time.end_s=5e-4 --set output.history_interval_s=1e-5"), 10);
+  double worst = 0, advected = 0;
+  for (double b : h.column("energy_balance")) worst = std::max(worst, std::fabs(b));
+  for (double a : h.column("energy_advected_in")) advected = std::max(advected, std::fabs(a));
+  const double air = h.column("energy_total").front();
+  std::printf("open passage, 0.5 ms: |energy balance| <= %.3e J (air %.3f J, net energy advected in up to %.3f J, "
+              "open-boundary work %.3f J)\n", worst, air, advected, h.column("work_open_boundaries").back());
+  EXPECT_GT(advected, 0.5);       // the flow does carry energy through (the balance is not trivially closed)
+  EXPECT_LT(worst, 1e-12 * air);  // round-off of sums of ~25 J, as the closed passage
+}
+
 TEST(CoupledCli, MeshOfTheColumnCaseIsTheColumn) {
   const std::string out = "/tmp/tamale_column_mesh_" + std::to_string(::getpid()) + ".vtu";
   const std::string cmd = std::string(TAMALE_BIN_DIR) + "/tamale mesh " + std::string(TAMALE_SOURCE_DIR) +
