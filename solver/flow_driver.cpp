@@ -398,6 +398,16 @@ void FlowStudy::account_step(double dt) {
   if (flow_.consistency) advance_consistency(dt);
 }
 
+// How a kinetic-energy stop leaves the blade (time/dynamic_relaxation.hpp). Without eq. (15)'s damping
+// (assumed_strain, stiffness) the as-built stop (u^{n+1/2} = 0 at x^{n+1}) amplified the blade's element-scale modes
+// (ωΔt ≈ 0.75-1.45) by about 10 % per stop once they set the stop rhythm (coarse passage: stops every 2-3 steps, the
+// force residual growing from 0.013 to 65 of the centripetal load); PeakAtRest contracts every mode. The viscous form
+// keeps the stop as built (its bits unchanged). Not yet enough in flow: the coarse passage then stalls at a residual of
+// 0.025-0.05 with stops every 4-7 steps at 1e-7 of the first peak (issue 13).
+static KineticStop kinetic_stop_for(HourglassKind h) {
+  return h == HourglassKind::Viscous ? KineticStop::ZeroVelocity : KineticStop::PeakAtRest;
+}
+
 // The in-flow study before its impulse (issue 12, paper p. 6-7): "the steady flow solution was first obtained with
 // the blade held rigid", then the blade "released and numerically stopped at several instants" until it rests in
 // its steady position under the air pressure and the centripetal load, the air flowing on. The steps continue
@@ -473,7 +483,8 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
           o.averaged.push_back(row);
           progress.report("relax", t, study_.relax.max_time_s, step, dt);
         },
-        Medium::Solid, loop_.dt_prev, [this] { return blade_out_of_balance(); });
+        Medium::Solid, loop_.dt_prev, [this] { return blade_out_of_balance(); },
+        kinetic_stop_for(study_.structure.hourglass));
     rcsv.close();
     if (!rcsv) throw OutputError(relax_path.string() + ": write failed (disk full?)");
     if (!ok) {

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "solver/boundary/rotating_frame.hpp"
 
@@ -26,29 +28,104 @@ double out_of_balance_ratio(const LagrangeSolver& s, Medium medium) {
   return p2 > 0 ? std::sqrt(r2 / p2) : 0.0;
 }
 
+namespace {
+
+// Eq. (16)'s acceleration of node i at rest from the level's forces: stress, hourglass, centripetal (eq. 13); the
+// Coriolis term vanishes with the velocity.
+void rest_acceleration(const LagrangeSolver& s, Index i, double (&a)[3]) {
+  const NodeFields& n = s.nodes();
+  double bx, by;
+  centripetal_acceleration(s.omega(), n.cur.x[i], n.cur.y[i], bx, by);
+  a[0] = (n.fx[i] + n.hx[i]) * n.inv_mass[i] + bx;
+  a[1] = (n.fy[i] + n.hy[i]) * n.inv_mass[i] + by;
+  a[2] = (n.fz[i] + n.hz[i]) * n.inv_mass[i];
+}
+
+// The medium at rest at the current time level t^{n+1}: u^{n+1/2} = −½Δt^n a^{n+1} (clamped directions zero), so the
+// next step's velocity update, Δt^{n+1/2} = ½(Δt^n + Δt^{n+1}), gives ½Δt^{n+1} a^{n+1}. Per node, no reduction.
+void rest_at_level(LagrangeSolver& s, Medium medium, double dt_prev) {
+  NodeFields& n = s.nodes();
+  const auto& of = s.node_medium();
+  const std::uint8_t id = static_cast<std::uint8_t>(medium);
+  for (Index i = 0; i < n.size(); ++i) {
+    if (of[i] != id) continue;
+    double a[3];
+    rest_acceleration(s, i, a);
+    double* v[3] = {&n.cur.vx[i], &n.cur.vy[i], &n.cur.vz[i]};
+    for (int d = 0; d < 3; ++d) *v[d] = (n.fixed[i] >> d & 1u) ? 0.0 : -0.5 * dt_prev * a[d];
+  }
+}
+
+// Velocities u⁻ of the medium such that the next step, of Δt^{n+1/2} = dt_half, gives u⁺ = delta / dt (eq. 17 with
+// its time-centred Coriolis term, boundary/rotating_frame.hpp, inverted), so that eq. (18) moves it by delta.
+void set_step_displacement(LagrangeSolver& s, Medium medium, const std::vector<double>& delta, double dt_half,
+                           double dt) {
+  NodeFields& n = s.nodes();
+  const auto& of = s.node_medium();
+  const std::uint8_t id = static_cast<std::uint8_t>(medium);
+  const double c = dt_half * s.omega(), inv = 1.0 / (1.0 + c * c);
+  for (Index i = 0; i < n.size(); ++i) {
+    if (of[i] != id) continue;
+    double a[3];
+    rest_acceleration(s, i, a);
+    const double wx = delta[3 * i] / dt, wy = delta[3 * i + 1] / dt, wz = delta[3 * i + 2] / dt;
+    const double p = wx - dt_half * a[0] + c * wy, q = wy - dt_half * a[1] - c * wx;
+    n.cur.vx[i] = (n.fixed[i] & 1u) ? 0.0 : (p + c * q) * inv;
+    n.cur.vy[i] = (n.fixed[i] & 2u) ? 0.0 : (q - c * p) * inv;
+    n.cur.vz[i] = (n.fixed[i] & 4u) ? 0.0 : wz - dt_half * a[2];
+  }
+}
+
+}  // namespace
+
 RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& tc, const RelaxConfig& c, bool& ok,
                                    const std::function<void(double, long)>& on_step, Medium medium, double dt_prev,
-                                   const std::function<double()>& residual) {
+                                   const std::function<double()>& residual, KineticStop rule) {
   // A model of this medium alone stops as stop_motion() does (the same operations, so the same bits).
   const bool alone = !s.has(medium == Medium::Solid ? Medium::Gas : Medium::Solid);
+  const bool at_rest = rule == KineticStop::PeakAtRest;
   auto stop = [&] {
     if (alone)
       s.stop_motion();
     else
       s.stop_motion(medium);
+    if (at_rest) rest_at_level(s, medium, dt_prev);
   };
   RelaxationResult r;
   ok = true;
   double t = 0, last_ke = 0, peak_max = 0;
   long step = 0;
   auto passes = [&] { return r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance; };
+  // PeakAtRest: u^{n-1/2} of the medium (the step before the last) and the step sizes Δt^{n-1}, Δt^n.
+  const Index nn = s.nodes().size();
+  std::vector<double> u_before, delta;
+  double dt_before = 0;
+  if (at_rest) {
+    u_before.assign(3 * static_cast<std::size_t>(nn), 0.0);
+    delta.assign(3 * static_cast<std::size_t>(nn), 0.0);
+    // A medium released from rest after steps of its own (the held blade took the air's): at rest at t = 0, not
+    // half a held step before it.
+    if (dt_prev > 0) rest_at_level(s, medium, dt_prev);
+  }
+  const auto& of = s.node_medium();
+  const std::uint8_t id = static_cast<std::uint8_t>(medium);
   while (t < c.max_time_s) {
     const double dt = tc.next(s.stable_dt(), dt_prev, t, c.max_time_s);
+    if (at_rest) {  // u^{n+1/2} before the step is u^{n-1/2} after it
+      const NodeFields& n = s.nodes();
+      for (Index i = 0; i < nn; ++i)
+        if (of[i] == id) {
+          u_before[3 * i] = n.cur.vx[i];
+          u_before[3 * i + 1] = n.cur.vy[i];
+          u_before[3 * i + 2] = n.cur.vz[i];
+        }
+    }
     if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) {
       ok = false;
       break;
     }
     t += dt;
+    dt_before = dt_prev;
     dt_prev = dt;
     ++step;
     if (on_step) on_step(t, step);
@@ -57,6 +134,28 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
       peak_max = std::max(peak_max, last_ke);
       ++r.stops;
       r.final_peak_ratio = last_ke / peak_max;
+      if (at_rest) {
+        // Back to x^{n-1/2} = x^{n+1} − Δt^n u^{n+1/2} − ½Δt^{n-1} u^{n-1/2}, the peak step's midpoint, in one step.
+        const NodeFields& n = s.nodes();
+        for (Index i = 0; i < nn; ++i)
+          if (of[i] == id) {
+            delta[3 * i] = -(dt * n.cur.vx[i] + 0.5 * dt_before * u_before[3 * i]);
+            delta[3 * i + 1] = -(dt * n.cur.vy[i] + 0.5 * dt_before * u_before[3 * i + 1]);
+            delta[3 * i + 2] = -(dt * n.cur.vz[i] + 0.5 * dt_before * u_before[3 * i + 2]);
+          }
+        const double dt_back = tc.next(s.stable_dt(), dt_prev, 0.0, std::numeric_limits<double>::infinity());
+        const double dt_half = TimeStepController::half_step(dt_back, dt_prev);
+        set_step_displacement(s, medium, delta, dt_half, dt_back);
+        if (!s.advance(dt_half, dt_back, 0.0)) {
+          ok = false;
+          break;
+        }
+        t += dt_back;
+        dt_before = dt_prev;
+        dt_prev = dt_back;
+        ++step;
+        if (on_step) on_step(t, step);
+      }
       stop();
       last_ke = 0;
       r.residual = residual ? residual() : out_of_balance_ratio(s, medium);

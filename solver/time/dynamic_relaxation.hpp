@@ -22,6 +22,22 @@ struct RelaxationResult {
 };
 
 
+/// What a kinetic-energy stop does. The staggered scheme (eqs. 17-18) carries u^{n+1/2} beside x^{n+1}, and the
+/// drop is seen after the step past the peak:
+///  - ZeroVelocity (as built, the paper's "velocities zeroed"): u^{n+1/2} = 0 at x^{n+1}. For a mode of θ per step
+///    (ωΔt = 2 sin(θ/2)) this is rest half a step before the positions kept, so the mode leaves each stop with
+///    amplitude x/cos(θ/2), and it lies up to 1.5 steps past its equilibrium: with eq. (15)'s damping the poorly
+///    resolved modes (ωΔt ≈ 0.75-1.45) are damped anyway; without it (assumed_strain) the stops amplify them by up to
+///    25 % per stop once they set the stop rhythm (measured: the coarse blade in flow, stops every 2-3 steps growing
+///    about 10 % per stop to 65 times the centripetal load).
+///  - PeakAtRest: the medium is taken back to x^{n-1/2} = ½(x^{n-1} + x^n), the midpoint of the step that carried
+///    the peak (one step of the solver with that displacement as velocity, so stresses and hourglass state follow the
+///    motion; the other medium takes that step as usual), and left at rest at that time level: u(t) = 0, i.e. the
+///    staggered velocity −½Δt a, whose next step is ½Δt a, the central-difference start from rest (as at t = 0).
+///    For the dominant mode this leaves at most half its amplitude (any ωΔt < 2), and every other mode leaves with at
+///    most cos(θ/2) of its own: contracting for all modes, undamped or not.
+enum class KineticStop { ZeroVelocity, PeakAtRest };
+
 /// |Σ F| over the free degrees of freedom (stress, hourglass, centripetal) of one medium's nodes relative to their
 /// |centripetal load|.
 double out_of_balance_ratio(const LagrangeSolver& solver, Medium medium = Medium::Solid);
@@ -30,10 +46,12 @@ double out_of_balance_ratio(const LagrangeSolver& solver, Medium medium = Medium
 /// ends at rest. Only `medium` is stopped and tested (the blade relaxing in flowing air: the air keeps flowing, p. 6).
 /// `residual` replaces out_of_balance_ratio as the force test (the blade in air: the air's load reaches it through the
 /// slide surface, which the nodal force arrays do not hold). `dt_prev` continues the steps of a phase before (0: none).
-/// Returns false in `ok` if an element failed (the solver's `cur` then holds the last good state).
+/// `stop` chooses what a stop does (above). Returns false in `ok` if an element failed (the solver's `cur` then holds
+/// the last good state).
 RelaxationResult relax_dynamically(LagrangeSolver& solver, const TimeStepController& tc, const RelaxConfig& config,
                                    bool& ok, const std::function<void(double, long)>& on_step = {},
                                    Medium medium = Medium::Solid, double dt_prev = 0,
-                                   const std::function<double()>& residual = {});
+                                   const std::function<double()>& residual = {},
+                                   KineticStop stop = KineticStop::ZeroVelocity);
 
 }  // namespace tamale
