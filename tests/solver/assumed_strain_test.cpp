@@ -5,6 +5,8 @@
 // rotating beam, free vibration without damping, and the reference blade at 20,000 rpm.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -437,4 +439,50 @@ TEST(AssumedStrainBlade, NoHourglassGrowthAtTwentyThousandRpmThroughRelaxationAn
               r.stops, r.residual, 1e3 * steady_le, g_steady, g_first, g_last, 1e3 * w_first, 1e3 * w_last);
   EXPECT_LT(g_last, 1.3 * g_first);
   EXPECT_LT(w_last, 1.3 * w_first);
+}
+
+// The peak-at-rest kinetic-energy stop (time/dynamic_relaxation.hpp, KineticStop::PeakAtRest: the in-flow study's
+// stop for the undamped element): the static equilibrium does not depend on how the motion is stopped, so the blade
+// at 20,000 rpm relaxed with it comes to the same steady deflection as with the as-built stop (within what the
+// force test leaves: residual 1e-4 of the centripetal load), at rest, and with every stop leaving less kinetic energy
+// than the peak it stopped (the final peak ratio falls to the tolerance).
+TEST(AssumedStrainBlade, PeakAtRestStopRelaxesToTheSameSteadyState) {
+  StudyConfig cfg;
+  cfg.mesh.span_elements = 8;
+  cfg.mesh.chord_elements = 6;
+  cfg.structure.hourglass = kAS;
+  cfg.structure.material = {206e9, 0.28, 7830};
+  const HexMesh mesh = generate_blade(cfg.blade, cfg.mesh);
+  const TipProbes probes = TipProbes::from_mesh(mesh);
+  const double omega = 20000 * 2 * std::numbers::pi / 60;
+  RelaxConfig rc;
+  rc.tolerance = 1e-6;
+  rc.residual_tolerance = 1e-4;
+  rc.max_time_s = 0.05;
+  auto relaxed = [&](KineticStop stop, RelaxationResult& r) {
+    LagrangeSolver s(mesh, make_solid_blocks(mesh, cfg.structure), omega);
+    for (Index i : mesh.node_set("hub")) s.nodes().fixed[i] = 7;
+    bool ok = true;
+    r = relax_dynamically(s, TimeStepController{0.9, 1e-5, 1.1}, rc, ok, {}, Medium::Solid, 0, {}, stop);
+    EXPECT_TRUE(ok);
+    double vmax = 0;
+    for (Index i = 0; i < s.nodes().size(); ++i)
+      vmax = std::max({vmax, std::fabs(s.nodes().cur.vx[i]), std::fabs(s.nodes().cur.vy[i]), std::fabs(s.nodes().cur.vz[i])});
+    EXPECT_LT(vmax, 1e-3) << "the blade ends (nearly) at rest";
+    return std::array<double, 2>{probes.normal_displacement(s.nodes(), probes.le),
+                                 probes.normal_displacement(s.nodes(), probes.mid)};
+  };
+  RelaxationResult as_built, at_rest;
+  const auto a = relaxed(KineticStop::ZeroVelocity, as_built);
+  const auto b = relaxed(KineticStop::PeakAtRest, at_rest);
+  std::printf("relaxed tip LE / mid [cm]: as built %.6f / %.6f (%d stops, %ld steps, residual %.2e), peak at rest "
+              "%.6f / %.6f (%d stops, %ld steps, residual %.2e)\n", 100 * a[0], 100 * a[1], as_built.stops,
+              as_built.steps, as_built.residual, 100 * b[0], 100 * b[1], at_rest.stops, at_rest.steps, at_rest.residual);
+  EXPECT_TRUE(as_built.converged);
+  EXPECT_TRUE(at_rest.converged) << "residual " << at_rest.residual;
+  EXPECT_GT(std::fabs(a[0]), 1e-4);  // the centripetal load does deflect the blade (not a trivial equilibrium)
+  // A force residual below 1e-4 of the load leaves each state a few 1e-4 from the equilibrium (measured: 4.5e-4
+  // apart at the LE); 1e-3 allows both and catches a stop that settles elsewhere.
+  EXPECT_NEAR(b[0], a[0], 1e-3 * std::fabs(a[0]));
+  EXPECT_NEAR(b[1], a[1], 1e-3 * std::fabs(a[1]));
 }
