@@ -18,12 +18,7 @@ inline void relax_positions(const std::vector<Index>& nodes, double beta, const 
     yr[n] = yl[n] + beta * (yref[n] - yl[n]);
     zr[n] = zl[n] + beta * (zref[n] - zl[n]);
   });
-  for (std::size_t k = 0; k < periodic.slave.size(); ++k) {
-    const Index m = periodic.master[k], s = periodic.slave[k];
-    xr[s] = periodic.cos_a[k] * xr[m] - periodic.sin_a[k] * yr[m] + periodic.shift[k][0];
-    yr[s] = periodic.sin_a[k] * xr[m] + periodic.cos_a[k] * yr[m] + periodic.shift[k][1];
-    zr[s] = zr[m] + periodic.shift[k][2];
-  }
+  periodic.place_slaves(xr, yr, zr);
 }
 
 }  // namespace tamale

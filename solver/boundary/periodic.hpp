@@ -67,6 +67,15 @@ struct PeriodicLinks {
   std::vector<Index> master_of;       ///< per node: its master, or itself
   std::vector<PeriodicMap> to_node;   ///< per node: the map master → node (identity for masters)
   bool empty() const { return master.empty(); }
+  /// Puts every slave at its master's image, x_s = R x_m + t (positions; velocities take R alone).
+  void place_slaves(double* x, double* y, double* z) const noexcept {
+    for (std::size_t k = 0; k < slave.size(); ++k) {
+      const Index m = master[k], s = slave[k];
+      x[s] = cos_a[k] * x[m] - sin_a[k] * y[m] + shift[k][0];
+      y[s] = sin_a[k] * x[m] + cos_a[k] * y[m] + shift[k][1];
+      z[s] = z[m] + shift[k][2];
+    }
+  }
 };
 
 /// Pairs every node of each spec's `hi` set with the `lo` node its map takes onto it (tolerance 1e-6 of the mesh

@@ -1,6 +1,7 @@
 // The Lagrange step: nodal update (eqs. 16-18 with eq. 13 body forces) and the fused elemental update
 // (kinematics at t^{n+1/2}, objective stress update, q, stable Δt, then eq. 11 and eq. 15 forces at t^{n+1}).
 #include "solver/lagrange/lagrange_step.hpp"
+#include "solver/lagrange/position_update.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -323,21 +324,7 @@ void LagrangeSolver::advance_positions(double dt_half, double dt, double load) {
   const double open_work = open_nodes_.empty() ? 0.0 : open_boundary_work(dt_half);  // before the forces are cleared
   const std::uint8_t* medium = node_medium_.data();
   const auto w = deterministic_sum<12>(n.size(), reduction_scratch_, [&](Index i, std::array<double, 12>& all) noexcept {
-    const double ux = n.next.vx[i], uy = n.next.vy[i], uz = n.next.vz[i];
-    const double mx = 0.5 * (n.cur.vx[i] + ux), my = 0.5 * (n.cur.vy[i] + uy), mz = 0.5 * (n.cur.vz[i] + uz);
-    double bx, by;
-    centripetal_acceleration(omega, n.cur.x[i], n.cur.y[i], bx, by);
-    double* acc = all.data() + 6 * medium[i];
-    acc[0] += 0.5 * n.mass[i] * (ux * ux + uy * uy + uz * uz);
-    acc[1] += dt_half * (n.fx[i] * mx + n.fy[i] * my + n.fz[i] * mz);
-    acc[2] += dt_half * (n.hx[i] * mx + n.hy[i] * my + n.hz[i] * mz);
-    acc[3] += dt_half * load * (n.ex[i] * mx + n.ey[i] * my + n.ez[i] * mz);
-    acc[4] += dt_half * n.mass[i] * (bx * mx + by * my);
-    n.next.x[i] = n.cur.x[i] + dt * ux;
-    n.next.y[i] = n.cur.y[i] + dt * uy;
-    n.next.z[i] = n.cur.z[i] + dt * uz;
-    n.fx[i] = n.fy[i] = n.fz[i] = 0.0;
-    n.hx[i] = n.hy[i] = n.hz[i] = 0.0;
+    advance_node_position_eq18(n, i, omega, dt_half, dt, load, all.data() + 6 * medium[i]);
   });
   for (int m = 0; m < 2; ++m) {
     double constraint = 0.0;
@@ -351,13 +338,7 @@ void LagrangeSolver::advance_positions(double dt_half, double dt, double load) {
            a.external + b.external, a.body + b.body, a.constraint + b.constraint, open_work};
   if (remapper_) {  // nodes stay on curved walls; periodic slaves sit exactly on their master's image
     flow_.boundaries.slip.apply_position(n.next.x.data(), n.next.y.data());
-    const PeriodicLinks& p = flow_.boundaries.periodic;
-    for (std::size_t k = 0; k < p.slave.size(); ++k) {
-      const Index m = p.master[k], s = p.slave[k];
-      n.next.x[s] = p.cos_a[k] * n.next.x[m] - p.sin_a[k] * n.next.y[m] + p.shift[k][0];
-      n.next.y[s] = p.sin_a[k] * n.next.x[m] + p.cos_a[k] * n.next.y[m] + p.shift[k][1];
-      n.next.z[s] = n.next.z[m] + p.shift[k][2];
-    }
+    flow_.boundaries.periodic.place_slaves(n.next.x.data(), n.next.y.data(), n.next.z.data());
   }
 }
 
