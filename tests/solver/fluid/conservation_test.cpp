@@ -57,28 +57,43 @@ struct PeriodicBox {
   }
 };
 
+// The free stream of the two tests below: ρ = 1, p = 1 (e = 2.5, γ = 1.4), u₀ oblique to the mesh.
+constexpr double kU0[3] = {0.3, -0.2, 0.1};
+
+void start_free_stream(LagrangeSolver& s, Index ne, Index nn) {
+  s.initialize_gas(std::vector<double>(ne, 1.0), std::vector<double>(ne, 2.5), std::vector<double>(nn, kU0[0]),
+                   std::vector<double>(nn, kU0[1]), std::vector<double>(nn, kU0[2]));
+}
+
+/// Largest departures from the free stream: |ρ − 1|, |p − 1| over the elements, |u − u₀| over the nodes.
+struct FreeStreamError {
+  double rho = 0, p = 0, u = 0;
+};
+
+FreeStreamError free_stream_error(const LagrangeSolver& s, Index ne, Index nn) {
+  FreeStreamError err;
+  for (Index e = 0; e < ne; ++e) {
+    err.rho = std::max(err.rho, std::fabs(s.elements().mass[e] / s.elements().cur.volume[e] - 1.0));
+    err.p = std::max(err.p, std::fabs(s.pressure(e) - 1.0));
+  }
+  const auto& c = s.nodes().cur;
+  for (Index i = 0; i < nn; ++i)
+    err.u = std::max({err.u, std::fabs(c.vx[i] - kU0[0]), std::fabs(c.vy[i] - kU0[1]), std::fabs(c.vz[i] - kU0[2])});
+  return err;
+}
+
 TEST(GasAle, UniformFlowStaysUniformOnADistortedMovingPeriodicMesh) {
   PeriodicBox box(8, 0.03);
   LagrangeSolver& s = *box.solver;
   const Index ne = box.mesh.num_elements(), nn = box.mesh.num_nodes();
-  const double u0[3] = {0.3, -0.2, 0.1};
-  s.initialize_gas(std::vector<double>(ne, 1.0), std::vector<double>(ne, 2.5), std::vector<double>(nn, u0[0]),
-                   std::vector<double>(nn, u0[1]), std::vector<double>(nn, u0[2]));
+  start_free_stream(s, ne, nn);
   std::mt19937 rng(7);
   march(s, 1.0, 0.5, [&](double) { box.randomise_reference(rng, 0.01); });
-  double err_rho = 0, err_p = 0, err_u = 0;
-  for (Index e = 0; e < ne; ++e) {
-    err_rho = std::max(err_rho, std::fabs(s.elements().mass[e] / s.elements().cur.volume[e] - 1.0));
-    err_p = std::max(err_p, std::fabs(s.pressure(e) - 1.0));
-  }
-  for (Index i = 0; i < nn; ++i) {
-    const auto& c = s.nodes().cur;
-    err_u = std::max({err_u, std::fabs(c.vx[i] - u0[0]), std::fabs(c.vy[i] - u0[1]), std::fabs(c.vz[i] - u0[2])});
-  }
-  std::printf("free stream after t = 1.0: max |rho-1| %.2e, |p-1| %.2e, |u-u0| %.2e\n", err_rho, err_p, err_u);
-  EXPECT_LT(err_rho, 1e-12);
-  EXPECT_LT(err_p, 1e-12);
-  EXPECT_LT(err_u, 1e-12);
+  const FreeStreamError err = free_stream_error(s, ne, nn);
+  std::printf("free stream after t = 1.0: max |rho-1| %.2e, |p-1| %.2e, |u-u0| %.2e\n", err.rho, err.p, err.u);
+  EXPECT_LT(err.rho, 1e-12);
+  EXPECT_LT(err.p, 1e-12);
+  EXPECT_LT(err.u, 1e-12);
 }
 
 // Issue 11, "the air follows the blade": the same free stream, its reference mesh now moved by the coupled model's
@@ -134,25 +149,15 @@ TEST(GasAle, UniformFlowStaysUniformWhileTheAirMeshFollowsAVibratingSurface) {
     follower.update(sx.data(), with_surface.y.data(), with_surface.z.data(), xr, yr, zr);
     for (Index i = 0; i < nn; ++i) largest = std::max(largest, std::fabs(xr[i] - m.x[i]));
   });
-  const double u0[3] = {0.3, -0.2, 0.1};
-  s.initialize_gas(std::vector<double>(ne, 1.0), std::vector<double>(ne, 2.5), std::vector<double>(nn, u0[0]),
-                   std::vector<double>(nn, u0[1]), std::vector<double>(nn, u0[2]));
+  start_free_stream(s, ne, nn);
   march(s, 1.0, 0.5, [&](double t) { t_now = t; });
-  double err_rho = 0, err_p = 0, err_u = 0;
-  for (Index e = 0; e < ne; ++e) {
-    err_rho = std::max(err_rho, std::fabs(s.elements().mass[e] / s.elements().cur.volume[e] - 1.0));
-    err_p = std::max(err_p, std::fabs(s.pressure(e) - 1.0));
-  }
-  for (Index i = 0; i < nn; ++i) {
-    const auto& c = s.nodes().cur;
-    err_u = std::max({err_u, std::fabs(c.vx[i] - u0[0]), std::fabs(c.vy[i] - u0[1]), std::fabs(c.vz[i] - u0[2])});
-  }
+  const FreeStreamError err = free_stream_error(s, ne, nn);
   std::printf("free stream, mesh following a vibrating surface (largest reference shift %.3f): max |rho-1| %.2e, "
-              "|p-1| %.2e, |u-u0| %.2e\n", largest, err_rho, err_p, err_u);
+              "|p-1| %.2e, |u-u0| %.2e\n", largest, err.rho, err.p, err.u);
   EXPECT_GT(largest, 0.8 * a);  // the reference mesh did move by about the surface's amplitude (not a no-op)
-  EXPECT_LT(err_rho, 1e-12);
-  EXPECT_LT(err_p, 1e-12);
-  EXPECT_LT(err_u, 1e-12);
+  EXPECT_LT(err.rho, 1e-12);
+  EXPECT_LT(err.p, 1e-12);
+  EXPECT_LT(err.u, 1e-12);
 }
 
 TEST(GasAle, ClosedPeriodicBoxConservesMassMomentumAndTotalEnergy) {
