@@ -109,6 +109,16 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   }
   const auto& of = s.node_medium();
   const std::uint8_t id = static_cast<std::uint8_t>(medium);
+  // One step of the solver and its accounting (the relaxation's ordinary steps and PeakAtRest's step back alike).
+  auto take_step = [&](double dt_half, double dt) {
+    if (!s.advance(dt_half, dt, 0.0)) return false;
+    t += dt;
+    dt_before = dt_prev;
+    dt_prev = dt;
+    ++step;
+    if (on_step) on_step(t, step);
+    return true;
+  };
   while (t < c.max_time_s) {
     const double dt = tc.next(s.stable_dt(), dt_prev, t, c.max_time_s);
     if (at_rest) {  // u^{n+1/2} before the step is u^{n-1/2} after it
@@ -120,15 +130,10 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
           u_before[3 * i + 2] = n.cur.vz[i];
         }
     }
-    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, 0.0)) {
+    if (!take_step(TimeStepController::half_step(dt, dt_prev), dt)) {
       ok = false;
       break;
     }
-    t += dt;
-    dt_before = dt_prev;
-    dt_prev = dt;
-    ++step;
-    if (on_step) on_step(t, step);
     const double ke = s.last_work(medium).kinetic;
     if (ke < last_ke) {  // past a kinetic-energy peak: stop the structure there
       peak_max = std::max(peak_max, last_ke);
@@ -146,15 +151,10 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
         const double dt_back = tc.next(s.stable_dt(), dt_prev, 0.0, std::numeric_limits<double>::infinity());
         const double dt_half = TimeStepController::half_step(dt_back, dt_prev);
         set_step_displacement(s, medium, delta, dt_half, dt_back);
-        if (!s.advance(dt_half, dt_back, 0.0)) {
+        if (!take_step(dt_half, dt_back)) {
           ok = false;
           break;
         }
-        t += dt_back;
-        dt_before = dt_prev;
-        dt_prev = dt_back;
-        ++step;
-        if (on_step) on_step(t, step);
       }
       stop();
       last_ke = 0;
