@@ -261,52 +261,35 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
   return run;
 }
 
-double impulse_force_of(const Series& series) {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  if (series.metadata.count("impulse_force_n")) {
-    try {
-      return series.metadata_number("impulse_force_n");
-    } catch (const InputError&) {
-      return nan;
-    }
-  }
-  const auto run_json = series.source.parent_path() / "run.json";
-  std::ifstream in(run_json);
-  if (!in) return nan;
-  try {
-    const auto j = nlohmann::json::parse(in);
-    const auto& f = j.at("parameters").at("impulse").at("force_n");
-    if (f.is_number()) return f.get<double>();
-  } catch (const nlohmann::json::exception&) {
-  }
-  return nan;
-}
-
 ImpulseForces impulse_forces_of(const Series& series) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   ImpulseForces f;
-  f.bending = impulse_force_of(series);
-  if (const auto it = series.metadata.find("impulse_mode"); it != series.metadata.end()) f.mode = it->second;
-  bool torsion_known = false;
-  if (series.metadata.count("impulse_torsion_force_n")) {
-    torsion_known = true;
+  // The history's metadata first (a key that is there but not a number gives NaN, not a guess)...
+  auto metadata_force = [&](const char* key, double& out) {
+    if (!series.metadata.count(key)) return false;
     try {
-      f.torsion = series.metadata_number("impulse_torsion_force_n");
+      out = series.metadata_number(key);
     } catch (const InputError&) {
-      f.torsion = nan;
+      out = nan;
     }
-  }
-  if (!torsion_known || f.mode.empty()) {
+    return true;
+  };
+  const bool bending_known = metadata_force("impulse_force_n", f.bending);
+  bool torsion_known = metadata_force("impulse_torsion_force_n", f.torsion);
+  if (const auto it = series.metadata.find("impulse_mode"); it != series.metadata.end()) f.mode = it->second;
+  // ... then, for what it lacks, the run.json beside it, read once.
+  if (!bending_known || !torsion_known || f.mode.empty()) {
     std::ifstream in(series.source.parent_path() / "run.json");
     if (in) {
       try {
         const auto j = nlohmann::json::parse(in);
         const auto& im = j.at("parameters").at("impulse");
-        if (f.mode.empty() && im.contains("mode") && im.at("mode").is_string()) f.mode = im.at("mode").get<std::string>();
+        if (!bending_known && im.contains("force_n") && im.at("force_n").is_number()) f.bending = im.at("force_n").get<double>();
         if (!torsion_known && im.contains("torsion_force_n") && im.at("torsion_force_n").is_number()) {
           f.torsion = im.at("torsion_force_n").get<double>();
           torsion_known = true;
         }
+        if (f.mode.empty() && im.contains("mode") && im.at("mode").is_string()) f.mode = im.at("mode").get<std::string>();
       } catch (const nlohmann::json::exception&) {
       }
     }
@@ -443,7 +426,7 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     d.zeta_aero_iw_scaled = d.zeta_aero_iw * d.mass_scale;
     report.notes.push_back(d.name + ": zeta_a scaled to the paper's blade = zeta_a x A_paper / A_ours, A_ours = flow "
                            "first-pass A x 5 N / " + format_number(d.scaling_force_n) + " N (the flow run's " +
-                           (fi.mode == "torsion" || (fi.mode == "both" && torsion) ? "torsion" : "bending") +
+                           (fi.torsion_term(torsion) ? "torsion" : "bending") +
                            " force, eqs. (20)-(21); the paper's is 5 N, p. 6): the same aerodynamic damping force on a "
                            "blade of the paper's modal mass");
   }

@@ -93,12 +93,10 @@ struct ImpulseForces {
   std::string mode;
   double bending = std::numeric_limits<double>::quiet_NaN();
   double torsion = std::numeric_limits<double>::quiet_NaN();
-  /// The force of the term that loads a mode of this kind (torsion or not): the only term when the impulse has one.
-  double loading(bool torsion_mode) const {
-    if (mode == "torsion") return torsion;
-    if (mode == "both") return torsion_mode ? torsion : bending;
-    return bending;
-  }
+  /// Whether eq. (21)'s torsion term loads a mode of this kind (torsion or not): the only term when the impulse has one.
+  bool torsion_term(bool torsion_mode) const { return mode == "torsion" || (mode == "both" && torsion_mode); }
+  /// The force of the term that loads a mode of this kind.
+  double loading(bool torsion_mode) const { return torsion_term(torsion_mode) ? torsion : bending; }
 };
 
 struct DampingMode {
@@ -143,13 +141,10 @@ inline constexpr double kPaperImpulseForceN = 5.0;
 inline constexpr double kPaperAmplitudeBendingM = 0.0383e-2;
 inline constexpr double kPaperAmplitudeTorsionM = 0.0129e-2;
 
-/// A run's impulse force [N]: the history's `# impulse_force_n:` metadata, else run.json's parameters.impulse.force_n
-/// beside the history; NaN when neither is there (or not a finite number).
-double impulse_force_of(const Series& series);
-
-/// A run's whole impulse: mode and the forces of eq. (20)'s bending and eq. (21)'s torsion term, from the history's
-/// `# impulse_mode:`, `# impulse_force_n:` and `# impulse_torsion_force_n:` metadata, else run.json's
-/// parameters.impulse; the torsion force defaults to the bending force (impulse.torsion_force_n's default).
+/// A run's whole impulse: mode and the forces of eq. (20)'s bending and eq. (21)'s torsion term [N], from the
+/// history's `# impulse_mode:`, `# impulse_force_n:` and `# impulse_torsion_force_n:` metadata, else run.json's
+/// parameters.impulse beside the history; a force is NaN when neither has it (or not as a finite number), except the
+/// torsion force, which defaults to the bending force (impulse.torsion_force_n's default).
 ImpulseForces impulse_forces_of(const Series& series);
 
 /// The two-pass damping of the paper (p. 8) for every mode found in both runs. A vacuum mode is matched by the flow
