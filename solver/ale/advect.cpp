@@ -2,12 +2,12 @@
 #include "solver/ale/advect.hpp"
 
 #include <algorithm>
-#include <algorithm>
 #include <cmath>
 
 #include "solver/boundary/inflow_outflow.hpp"
 #include "solver/core/parallel.hpp"
 #include "solver/element/hex8.hpp"
+#include "solver/mesh/face_geometry.hpp"
 
 namespace tamale {
 
@@ -267,19 +267,18 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
     } else if (fc.ghost == FaceGhost::Outflow && ghost.backflow_total_pressure > 0.0 && ghost.backflow_energy > 0.0) {
       // outflow backflow at the exit total state (advect.hpp): outward area vector of the Lagrangian face (its sign
       // from the element's centroid) and the face's mean normal velocity
-      double ax = (y[2] - y[0]) * (z[3] - z[1]) - (z[2] - z[0]) * (y[3] - y[1]);
-      double ay = (z[2] - z[0]) * (x[3] - x[1]) - (x[2] - x[0]) * (z[3] - z[1]);
-      double az = (x[2] - x[0]) * (y[3] - y[1]) - (y[2] - y[0]) * (x[3] - x[1]);
+      Index q[4];
+      for (int j = 0; j < 4; ++j) q[j] = nd[hex8::kFaces[fc.left_face][j]];
+      double a[3];
+      face_area_vector(xl, yl, zl, q, a);
+      const double ax = a[0], ay = a[1], az = a[2];
       const double ox = 0.25 * (x[0] + x[1] + x[2] + x[3]) - cx_[fc.left];
       const double oy = 0.25 * (y[0] + y[1] + y[2] + y[3]) - cy_[fc.left];
       const double oz = 0.25 * (z[0] + z[1] + z[2] + z[3]) - cz_[fc.left];
       const double len = std::sqrt(ax * ax + ay * ay + az * az);
       const double sgn = ax * ox + ay * oy + az * oz < 0.0 ? -1.0 : 1.0;
       double un = 0.0;
-      for (int j = 0; j < 4; ++j) {
-        const Index n = nd[hex8::kFaces[fc.left_face][j]];
-        un += 0.25 * (vx[n] * ax + vy[n] * ay + vz[n] * az);
-      }
+      for (int j = 0; j < 4; ++j) un += 0.25 * (vx[q[j]] * ax + vy[q[j]] * ay + vz[q[j]] * az);
       un = len > 0.0 ? sgn * un / len : 0.0;
       const double tr = backflow_temperature_ratio(ghost.gamma, ghost.backflow_energy, un);
       e_f = ghost.backflow_energy * tr;
