@@ -18,9 +18,12 @@ namespace fs = std::filesystem;
 namespace tamale {
 
 const std::vector<std::string>& run_file_names() {
-  static const std::vector<std::string> names = {"run.json",    "history.csv", "history.failed.csv", "mesh.vtu",
-                                                 "fields.pvd",  "relax.csv",   "line.csv",           "restart.bin",
-                                                 "surface_pressure.csv"};
+  // The in-flow study's held-blade phase and relaxation (steady.*, relax.*, relaxed.bin) too: a Sod run into the
+  // directory of an in-flow run must not leave them beside its own files.
+  static const std::vector<std::string> names = {
+      "run.json",   "history.csv", "history.failed.csv", "mesh.vtu",         "fields.pvd",  "relax.csv",
+      "line.csv",   "restart.bin", "surface_pressure.csv", "steady.csv",     "steady.failed.csv", "steady.pvd",
+      "relax.failed.csv", "relaxed.bin"};
   return names;
 }
 

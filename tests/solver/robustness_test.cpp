@@ -252,11 +252,15 @@ TEST(Robustness, RunDirectoryRules) {
   spit(run / "fields" / "step_999999.vtu", "stale");
   spit(run / "history.failed.csv", "stale");
   spit(run / "history.csv.tmp", "stale");
+  // What an earlier in-flow run leaves besides (its held-blade phase, its relaxation, their failure records).
+  const char* in_flow[] = {"steady.csv", "steady.pvd", "steady.failed.csv", "relax.failed.csv", "relaxed.bin"};
+  for (const char* name : in_flow) spit(run / name, "stale");
   spit(run / "my_notes.md", "keep");
   ASSERT_EQ(cli("run " + kSod + " -o " + run.string() + quick, &out), 0) << out;
   EXPECT_FALSE(fs::exists(run / "fields" / "step_999999.vtu"));
   EXPECT_FALSE(fs::exists(run / "history.failed.csv"));
   EXPECT_FALSE(fs::exists(run / "history.csv.tmp"));
+  for (const char* name : in_flow) EXPECT_FALSE(fs::exists(run / name)) << name;
   EXPECT_EQ(slurp(run / "my_notes.md"), "keep");
   EXPECT_TRUE(fs::exists(run / "history.csv"));
   // Bad input is refused before the directory is touched: the earlier run stays whole.
