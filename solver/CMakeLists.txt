@@ -24,6 +24,7 @@ add_library(tamale_solver_io
   driver.cpp
   flow_driver.cpp
   io/line_probe.cpp
+  io/run_writer.cpp
 )
 add_library(tamale::solver_io ALIAS tamale_solver_io)
 target_link_libraries(tamale_solver_io

@@ -12,7 +12,7 @@
 
 #include "solver/core/error.hpp"
 #include "solver/core/log.hpp"
-#include "solver/io/atomic_file.hpp"
+#include "solver/io/run_writer.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/generators.hpp"
 #include "solver/time/dynamic_relaxation.hpp"
@@ -125,12 +125,11 @@ BladeStudy::BladeStudy(StudyConfig config, HexMesh mesh, RunProvenance provenanc
 
 namespace {
 
-/// Field dump of the current state into fields/ (+ the .pvd entry list).
-class FieldWriter {
+/// The blade's field dumps (displacement, velocity, stress, von Mises, density, element colours) through the run's
+/// writer; the buffers are allocated once.
+class BladeFields {
  public:
-  FieldWriter(const fs::path& dir, const HexMesh& mesh, const LagrangeSolver& s)
-      : dir_(dir), mesh_(mesh), solver_(s) {
-    fs::create_directories(dir_ / "fields");
+  BladeFields(const HexMesh& mesh, const LagrangeSolver& s) : mesh_(mesh), solver_(s) {
     const Index nn = mesh.num_nodes(), ne = mesh.num_elements();
     disp_.resize(3 * nn);
     vel_.resize(3 * nn);
@@ -141,7 +140,8 @@ class FieldWriter {
     for (const auto& b : s.blocks())
       for (Index e : b.elements) color_[e] = b.coloring.color_of()[e];
   }
-  void write(const std::string& name, double t, bool index = true) {
+  const std::vector<int>& colors() const { return color_; }
+  void write(RunWriter& run, const std::string& name, double t, bool index = true) {
     const NodeFields& n = solver_.nodes();
     for (Index i = 0; i < mesh_.num_nodes(); ++i) {
       disp_[3 * i] = n.cur.x[i] - n.x0[i];
@@ -159,22 +159,17 @@ class FieldWriter {
                          3.0 * (v[3] * v[3] + v[4] * v[4] + v[5] * v[5]));
       rho_[e] = solver_.elements().mass[e] / s.volume[e];
     }
-    const std::string rel = "fields/" + name + ".vtu";
-    write_vtu(dir_ / rel, mesh_, n.cur.x, n.cur.y, n.cur.z,
-              {{"displacement", 3, &disp_, true}, {"velocity", 3, &vel_, true}, {"stress", 6, &stress_, false},
-               {"von_mises", 1, &vm_, false}, {"density", 1, &rho_, false}},
-              color_);
-    if (index) entries_.emplace_back(t, rel);
+    run.write_fields(name, t, mesh_, n.cur.x, n.cur.y, n.cur.z,
+                     {{"displacement", 3, &disp_, true}, {"velocity", 3, &vel_, true}, {"stress", 6, &stress_, false},
+                      {"von_mises", 1, &vm_, false}, {"density", 1, &rho_, false}},
+                     color_, index);
   }
-  void write_index() const { write_pvd(dir_ / "fields.pvd", entries_); }
 
  private:
-  fs::path dir_;
   const HexMesh& mesh_;
   const LagrangeSolver& solver_;
   std::vector<double> disp_, vel_, stress_, vm_, rho_;
   std::vector<int> color_;
-  std::vector<std::pair<double, std::string>> entries_;
 };
 
 }  // namespace
@@ -186,29 +181,23 @@ RunSummary BladeStudy::run(const fs::path& out) {
   summary.dt_min = INFINITY;
   LagrangeSolver& s = *solver_;
   const TimeStepController tc{config_.time.cfl, config_.time.dt_max_s, config_.time.growth};
-  FieldWriter fields(out, mesh_, s);
-  {
-    std::vector<int> color(mesh_.num_elements(), -1);
-    for (const auto& b : s.blocks())
-      for (Index e : b.elements) color[e] = b.coloring.color_of()[e];
-    write_vtu(out / "mesh.vtu", mesh_, s.nodes().x0, s.nodes().y0, s.nodes().z0, {}, color);
-  }
+  RunWriter run(out, run_record_header(provenance_, mesh_));
+  BladeFields fields(mesh_, s);
+  run.write_mesh(mesh_, s.nodes().x0, s.nodes().y0, s.nodes().z0, fields.colors());
   nlohmann::json relax_json = nlohmann::json::object();
-  nlohmann::json run_json = run_record_header(provenance_, mesh_);
+  nlohmann::json& run_json = run.record();
   run_json["mesh"]["colors"] = s.blocks().empty() ? 0 : s.blocks().front().coloring.num_colors();
   run_json["tip_normal"] = probes_.normal;
-  auto write_run_json = [&](const std::string& status, const std::string& error) {
+  auto outcome = [&](const std::string& status, const std::string& error) {
     run_json["relax"] = relax_json;
-    write_run_record(out, run_json, {status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps});
+    return RunOutcome{status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps};
   };
-  auto fail = [&](const std::string& phase, long step, double t, const std::string& history_tmp) {
-    fields.write("last_good", t, false);
-    if (!history_tmp.empty() && fs::exists(history_tmp)) fs::rename(history_tmp, out / "history.failed.csv");
+  auto fail = [&](const std::string& phase, long step, double t) {
+    fields.write(run, "last_good", t, false);
     std::ostringstream msg;
     msg << phase << " step " << step << ", t = " << t << " s: element " << s.failed_element()
-        << " inverted or non-finite (last good state in " << (out / "fields/last_good.vtu").string() << ")";
-    write_run_json("failed", msg.str());
-    throw SimulationError(msg.str());
+        << " inverted or non-finite (last good state in " << (out / RunWriter::field_file("last_good")).string() << ")";
+    run.fail(msg.str(), outcome("failed", msg.str()));
   };
 
   // Dynamic relaxation (p. 6): the blade released under centripetal load, "numerically stopped" (velocities zeroed)
@@ -216,7 +205,8 @@ RunSummary BladeStudy::run(const fs::path& out) {
   RelaxReport& rr = summary.relax;
   if (config_.rotor.rpm > 0 && config_.relax.enabled) {
     rr.ran = true;
-    std::ofstream rcsv(temp_path(out / "relax.csv"));
+    RunRecordFile relax_csv(out / "relax.csv");
+    std::ostream& rcsv = relax_csv.rows();
     rcsv << "t,step,energy_kinetic,tip_le_normal\n";
     progress.start_phase(0.0);
     bool ok = true;
@@ -227,10 +217,11 @@ RunSummary BladeStudy::run(const fs::path& out) {
       progress.report("relax", t, config_.relax.max_time_s, step, s.stable_dt());
     });
     const RelaxationResult& res = rr.result;
-    if (!ok) fail("relaxation", res.steps, res.time_s, "");
-    rcsv.close();
-    if (!rcsv) throw OutputError((out / "relax.csv").string() + ": write failed (disk full?)");
-    commit_file(out / "relax.csv");
+    if (!ok) {
+      relax_csv.keep_as_failed();
+      fail("relaxation", res.steps, res.time_s);
+    }
+    relax_csv.commit();
     rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
     rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
     rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
@@ -247,7 +238,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
       << rr.tip_normal_m[0] * 100 << " cm";
     progress.message(m.str());
     if (!res.converged) {
-      write_run_json("failed", m.str());
+      run.write_record(outcome("failed", m.str()));
       throw SimulationError(m.str() + " (raise relax.max_time_s or relax.tolerance)");
     }
   } else {
@@ -255,14 +246,10 @@ RunSummary BladeStudy::run(const fs::path& out) {
   }
 
   // Impulse phase.
-  const fs::path history_path = out / "history.csv";
-  const std::string history_tmp = temp_path(history_path).string();
-  std::ofstream hist(history_tmp);
+  std::ostream& hist = run.open_history("history.csv");
   hist << "# tamale history v1\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
-       << "\n# medium: vacuum\n# rpm: " << config_.rotor.rpm << "\n# impulse_mode: " << to_string(config_.impulse.mode)
-       << "\n# impulse_force_n: " << config_.impulse.force_n << "\n# impulse_torsion_force_n: "
-       << config_.impulse.torsion_force_n << "\n# hourglass: " << to_string(config_.structure.hourglass) << "\n# hourglass_q: " << config_.structure.hourglass_q
-       << "\n# sample_interval_s: " << config_.output.history_interval_s << "\n";
+       << "\n# medium: vacuum\n";
+  write_blade_history_metadata(hist, config_);
   hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"
           "work_hourglass,work_external,work_body,energy_balance\n";
   const double ke0 = s.kinetic_energy();
@@ -287,15 +274,12 @@ RunSummary BladeStudy::run(const fs::path& out) {
   double t = 0, dt_prev = 0;
   long step = 0, next_sample = 1, next_field = 1, last_field_step = 0;
   sample(0.0, 0.0, 0, 0.0);
-  fields.write("step_000000", 0.0);
+  fields.write(run, "step_000000", 0.0);
   progress.start_phase(0.0);
   while (t < t_end) {
     const double dt = tc.next(s.stable_dt(), dt_prev, t, t_end);
     const double load = impulse_weight(t, dt_prev, dt, config_.impulse.duration_s);
-    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, load)) {
-      hist.close();
-      fail("impulse phase", step, t, history_tmp);
-    }
+    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, load)) fail("impulse phase", step, t);
     const StepWork& w = s.last_work();
     ke = w.kinetic;
     e_int -= w.stress;
@@ -314,7 +298,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
     if (dt_fields > 0 && next_field * dt_fields <= t_new + eps) {
       std::ostringstream name;
       name << "step_" << std::setw(6) << std::setfill('0') << step;
-      fields.write(name.str(), t_new);
+      fields.write(run, name.str(), t_new);
       last_field_step = step;
       while (next_field * dt_fields <= t_new + eps) ++next_field;
     }
@@ -323,21 +307,19 @@ RunSummary BladeStudy::run(const fs::path& out) {
     progress.report("impulse", t, t_end, step, dt);
   }
   progress.report("impulse", t, t_end, step, dt_prev, true);
-  hist.close();
-  if (!hist) throw SimulationError(history_path.string() + ": write failed");
-  commit_file(history_path);
+  run.history_file().commit();
   if (last_field_step != step) {
     std::ostringstream name;
     name << "step_" << std::setw(6) << std::setfill('0') << step;
-    fields.write(name.str(), t);
+    fields.write(run, name.str(), t);
   }
-  fields.write_index();
+  run.write_field_index();
   summary.steps = step;
   summary.wall_s = progress.elapsed();
   run_json["energy"] = {{"kinetic_final", ke}, {"internal_final", e_int}, {"hourglass_work", w_hg},
                         {"external_work", w_ext}, {"body_work", w_body}, {"balance", ke - ke0 + e_int + w_hg - w_ext - w_body}};
   run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
-  write_run_json("ok", "");
+  run.write_record(outcome("ok", ""));
   return summary;
 }
 

@@ -292,7 +292,7 @@ RunSummary FlowStudy::run(const fs::path& out) {
   Progress progress(quiet_, study_.output.progress_interval_s);
   if (coupled_ && pre_.done == 0 && (flow_.steady_time_s > 0 || flow_.relax_blade)) run_pre_phases(out, progress);
   RunOutputs o = open_outputs(out);
-  if (pre_.done != 0) o.run_json.update(pre_phases_json());
+  if (pre_.done != 0) o.run.record().update(pre_phases_json());
   const auto [converged, converged_at] = march(o, progress, "flow", study_.time.end_s, flow_.restart_interval_s);
   return finish_outputs(o, progress, converged, converged_at);
 }
@@ -372,7 +372,7 @@ std::pair<bool, double> FlowStudy::march(RunOutputs& o, Progress& progress, cons
     progress.report(label, L.t, t_end, L.step, dt);
     if (checkpoints.due(L.t)) {
       checkpoints.skip_to(L.t);
-      if (L.t < t_end && !converged) save_restart(o.dir / "restart.bin");
+      if (L.t < t_end && !converged) save_restart(o.run.dir() / "restart.bin");
     }
     if (converged) break;
   }
@@ -415,38 +415,35 @@ static KineticStop kinetic_stop_for(HourglassKind h) {
 void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
   LagrangeSolver& s = *solver_;
   const double wall0 = progress.elapsed();
-  auto mean_of = [](const RunOutputs& o, std::size_t k, double window) {  // mean of kAveraged[k] over the last window
+  auto mean_of = [](const AveragedRows& rows, std::size_t k, double window) {  // of kAveraged[k] over the last window
     double sum = 0;
     std::size_t n = 0;
-    for (std::size_t i = o.averaged.size(); i-- > 0 && o.averaged[i][0] >= o.averaged.back()[0] - window * (1 + 1e-12);) {
-      sum += o.averaged[i][k + 1];
+    for (std::size_t i = rows.size(); i-- > 0 && rows[i][0] >= rows.back()[0] - window * (1 + 1e-12);) {
+      sum += rows[i][k + 1];
       ++n;
     }
     return n > 0 ? sum / static_cast<double>(n) : 0.0;
   };
   if (flow_.steady_time_s > 0) {  // the blade held: the air's steps (fsi.lock_blade's), steady.csv and steady.pvd
     hold_blade(true);
-    RunOutputs o = open_outputs(out, "steady.csv");
+    RunOutputs o = open_outputs(out, "steady.csv", "steady.pvd");
     o.probe_times.clear();
     o.dump_prefix = "steady";
-    o.pvd_name = "steady.pvd";
     progress.start_phase(0.0);
     march(o, progress, "steady", flow_.steady_time_s, 0.0);
-    o.history.close();
-    if (!o.history) throw OutputError(o.history_path.string() + ": write failed (disk full?)");
-    commit_file(o.history_path);
+    o.run.history_file().commit();
     write_fields(o, "steady_final");
-    write_pvd(out / o.pvd_name, o.dumps);
+    o.run.write_field_index();
     pre_.steady_time_s = loop_.t;
-    pre_.steady_mdot = mean_of(o, 0, flow_.average_window_s);
-    pre_.steady_pt_ratio = mean_of(o, 4, flow_.average_window_s);
+    pre_.steady_mdot = mean_of(o.averaged, 0, flow_.average_window_s);
+    pre_.steady_pt_ratio = mean_of(o.averaged, 4, flow_.average_window_s);
     hold_blade(false);
   }
   if (flow_.relax_blade) {
     // relax.csv: the blade's kinetic energy and tip displacement with the flow's mass flow and pressure ratio.
-    RunOutputs o;  // only its rows of kAveraged (the relaxed design point)
-    const fs::path relax_path = out / "relax.csv";
-    std::ofstream rcsv(temp_path(relax_path));
+    AveragedRows relax_rows;  // kAveraged's mass flows and pressure ratio (the relaxed design point)
+    RunRecordFile relax_csv(out / "relax.csv");
+    std::ostream& rcsv = relax_csv.rows();
     rcsv << "t,step,energy_kinetic,tip_le_normal,tip_mid_normal,tip_te_normal,mdot_in,mdot_out,pt_ratio\n";
     const TimeStepController tc{study_.time.cfl, study_.time.dt_max_s, study_.time.growth};
     Every rows(study_.output.history_interval_s, 0.0);
@@ -480,19 +477,18 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
           row[1] = mdot_in;
           row[2] = mdot_out;
           row[5] = pt_ratio;
-          o.averaged.push_back(row);
+          relax_rows.push_back(row);
           progress.report("relax", t, study_.relax.max_time_s, step, dt);
         },
         Medium::Solid, loop_.dt_prev, [this] { return blade_out_of_balance(); },
         kinetic_stop_for(study_.structure.hourglass));
-    rcsv.close();
-    if (!rcsv) throw OutputError(relax_path.string() + ": write failed (disk full?)");
     if (!ok) {
+      relax_csv.keep_as_failed();
       RunOutputs f = open_outputs(out, "history.csv");
       fail_step(f, progress, "the relaxation in flow failed at its step " + std::to_string(res.steps) + ", element " +
                                  std::to_string(s.failed_element()));
     }
-    commit_file(relax_path);
+    relax_csv.commit();
     loop_.dt_prev = res.dt_prev;
     solver_->set_subcycling(flow_.subcycle, study_.time.cfl);  // the impulse phase as configured
     pre_.relax_converged = res.converged;
@@ -501,8 +497,8 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     pre_.relax_time_s = res.time_s;
     pre_.relax_peak_ratio = res.final_peak_ratio;
     pre_.relax_residual = res.residual;
-    pre_.relaxed_mdot = mean_of(o, 0, flow_.average_window_s);
-    pre_.relaxed_pt_ratio = mean_of(o, 4, flow_.average_window_s);
+    pre_.relaxed_mdot = mean_of(relax_rows, 0, flow_.average_window_s);
+    pre_.relaxed_pt_ratio = mean_of(relax_rows, 4, flow_.average_window_s);
     std::ostringstream m;
     m << "relaxation in flow: " << (res.converged ? "converged" : "NOT converged") << " after " << res.stops
       << " stops, " << res.steps << " steps, " << res.time_s * 1e3 << " ms; peak ratio " << res.final_peak_ratio
@@ -510,7 +506,7 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     progress.message(m.str());
     if (!res.converged) {
       RunOutputs f = open_outputs(out, "history.csv");
-      f.run_json["pre_impulse"] = pre_phases_json()["pre_impulse"];
+      f.run.record()["pre_impulse"] = pre_phases_json()["pre_impulse"];
       fail_step(f, progress, m.str() + " (raise relax.max_time_s or relax.tolerance)");
     }
   }
@@ -634,23 +630,19 @@ nlohmann::json FlowStudy::pre_phases_json() const {
   return j;
 }
 
-FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::string& history_name) const {
-  fs::create_directories(out / "fields");
-  RunOutputs o;
-  o.dir = out;
-  o.summary.dt_min = INFINITY;
-  o.first_step = loop_.step;
-  o.run_json = run_record_header(provenance_, mesh_);
-  o.run_json["kind"] = "flow";
+FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::string& history_name,
+                                              const std::string& pvd_name) const {
+  nlohmann::json record = run_record_header(provenance_, mesh_);
+  record["kind"] = "flow";
   const bool restarted = !restart_from_.empty();
   if (restarted)
-    o.run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
-                             {"from_case_sha256", restart_from_sha_}};
-  write_vtu(out / "mesh.vtu", mesh_, mesh_.x, mesh_.y, mesh_.z, {});
-  o.history_path = out / history_name;
-  o.history_tmp = temp_path(o.history_path).string();
-  o.history.open(o.history_tmp);
-  std::ofstream& hist = o.history;
+    record["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", loop_.t}, {"from_step", loop_.step},
+                         {"from_case_sha256", restart_from_sha_}};
+  RunOutputs o(RunWriter(out, std::move(record), pvd_name));
+  o.summary.dt_min = INFINITY;
+  o.first_step = loop_.step;
+  o.run.write_mesh(mesh_, mesh_.x, mesh_.y, mesh_.z);
+  std::ostream& hist = o.run.open_history(history_name);
   hist << "# tamale history v1 (flow)\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# energy_total = internal + kinetic at t^{n+1/2} (compatible update)\n";
   if (restarted)
@@ -658,13 +650,10 @@ FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::st
          << " (rows continue after it)\n";
   hist << "# residual: RMS over air elements of (rho^{n+1} - rho^n)/(rho^{n+1} dt) per flow-through rate "
        << num(residual_rate_) << " 1/s\n";
-  if (coupled_ && flow_.mesh_kind == "passage")  // the blade's metadata, as a vacuum history has it (tamale-post)
-    hist << "# medium: flow\n# phase: " << (history_name == "history.csv" ? "impulse" : "steady (blade held)")
-         << "\n# rpm: " << study_.rotor.rpm << "\n# impulse_mode: " << to_string(study_.impulse.mode)
-         << "\n# impulse_force_n: " << study_.impulse.force_n << "\n# impulse_torsion_force_n: "
-         << study_.impulse.torsion_force_n << "\n# hourglass: " << to_string(study_.structure.hourglass)
-         << "\n# hourglass_q: " << study_.structure.hourglass_q << "\n# sample_interval_s: "
-         << study_.output.history_interval_s << "\n";
+  if (coupled_ && flow_.mesh_kind == "passage") {  // the blade's metadata, as a vacuum history has it (tamale-post)
+    hist << "# medium: flow\n# phase: " << (history_name == "history.csv" ? "impulse" : "steady (blade held)") << "\n";
+    write_blade_history_metadata(hist, study_);
+  }
   // Columns are appended at the end only, so older readers keep working.
   if (coupled_)
     hist << "# coupled (issue 11): energy_internal, energy_kinetic, energy_total are the air's; energy_balance = solid "
@@ -712,13 +701,12 @@ void FlowStudy::write_fields(RunOutputs& o, const std::string& name) const {
   }
   FlowFields& derived = o.derived;
   compute_flow_fields(s, study_.rotor.omega(), derived);
-  o.dumps.emplace_back(loop_.t, "fields/" + name + ".vtu");
-  write_vtu(o.dir / "fields" / (name + ".vtu"), mesh_, c.x, c.y, c.z,
-            {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
-             {"velocity_absolute", 3, &derived.velocity_absolute, true},
-             {"mach_relative", 1, &derived.mach_relative, false},
-             {"mach_absolute", 1, &derived.mach_absolute, false},
-             {"temperature", 1, &derived.temperature, false}});
+  o.run.write_fields(name, loop_.t, mesh_, c.x, c.y, c.z,
+                     {{"velocity", 3, &vel, true}, {"density", 1, &rho, false}, {"pressure", 1, &p, false},
+                      {"velocity_absolute", 3, &derived.velocity_absolute, true},
+                      {"mach_relative", 1, &derived.mach_relative, false},
+                      {"mach_absolute", 1, &derived.mach_absolute, false},
+                      {"temperature", 1, &derived.temperature, false}});
 }
 
 void FlowStudy::write_step_fields(RunOutputs& o) const {
@@ -727,15 +715,16 @@ void FlowStudy::write_step_fields(RunOutputs& o) const {
   write_fields(o, o.dump_prefix + number);
 }
 
-void FlowStudy::write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
-                               const std::string& error) const {
+RunOutcome FlowStudy::outcome(const RunOutputs& o, const Progress& progress, const std::string& status,
+                              const std::string& error) const {
   const RunSummary& sum = o.summary;
-  write_run_record(o.dir, o.run_json, {status, error, progress.elapsed(), sum.dt_min, sum.dt_max, sum.steps});
+  return {status, error, progress.elapsed(), sum.dt_min, sum.dt_max, sum.steps};
 }
 
 FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::int64_t step, double dt,
                                                   double residual) const {
   const LagrangeSolver& s = *solver_;
+  std::ostream& hist = o.run.history();
   const FlowBoundaries& bc = s.boundaries();
   const double omega = study_.rotor.omega();
   const double sector = sector_count_;  // whole annulus = N sectors (1 for a box)
@@ -753,7 +742,7 @@ FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::
   const double efficiency = std::fabs(tt_ratio - 1.0) > 1e-6 && pt_ratio > 0
                                 ? (std::pow(pt_ratio, (gamma - 1.0) / gamma) - 1.0) / (tt_ratio - 1.0)
                                 : 0.0;
-  o.history << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
+  hist << num(t) << ',' << step << ',' << num(dt) << ',' << num(s.gas_mass() * sector) << ',' << num(ie) << ','
             << num(ke) << ',' << num(ie + ke) << ',' << num(loop_.ke_loss) << ',' << num(mdot_in) << ','
             << num(mdot_out) << ',' << num(in.pt) << ',' << num(outf.pt) << ',' << num(pt_ratio) << ','
             << num(bc.outflow.pressure) << ',' << num(residual) << ',' << num(mismatch) << ',' << num(in.tt) << ','
@@ -761,9 +750,9 @@ FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::
   if (coupled_) {
     const NodeFields& n = s.nodes();
     if (interface_probe_ >= 0)
-      o.history << ',' << num(n.cur.x[interface_probe_] - n.x0[interface_probe_]);
+      hist << ',' << num(n.cur.x[interface_probe_] - n.x0[interface_probe_]);
     else
-      o.history << ',' << num(probes_.normal_displacement(n, probes_.le)) << ','
+      hist << ',' << num(probes_.normal_displacement(n, probes_.le)) << ','
                 << num(probes_.normal_displacement(n, probes_.mid)) << ','
                 << num(probes_.normal_displacement(n, probes_.te));
     const double ks = s.kinetic_energy(Medium::Solid);
@@ -772,12 +761,12 @@ FlowStudy::SteadySample FlowStudy::sample_history(RunOutputs& o, double t, std::
     const auto sum = slide_->last_impulse_sum();
     const double scale = slide_->last_master_impulse_norm();
     const double momentum = scale > 0 ? std::sqrt(sum[0] * sum[0] + sum[1] * sum[1] + sum[2] * sum[2]) / scale : 0.0;
-    o.history << ',' << num(ks) << ',' << num(s.strain_energy()) << ',' << num(energy_.solid_internal) << ','
+    hist << ',' << num(ks) << ',' << num(s.strain_energy()) << ',' << num(energy_.solid_internal) << ','
               << num(energy_.solid_hourglass) << ',' << num(energy_.body) << ',' << num(energy_.power) << ','
               << num(energy_.interface) << ',' << num(energy_.slide_loss) << ',' << num(energy_.external) << ','
               << num(balance) << ',' << num(momentum) << ',' << num(energy_.open) << ',' << num(energy_.advected);
   }
-  o.history << '\n';
+  hist << '\n';
   o.last_residual = residual;
   o.averaged.push_back({t, mdot_in, mdot_out, in.pt, outf.pt, pt_ratio, bc.outflow.pressure, efficiency});
   return SteadySample{t, residual, mismatch, pt_ratio};
@@ -814,30 +803,24 @@ void FlowStudy::write_line_snapshot(RunOutputs& o, int line, double t) const {
 }
 
 void FlowStudy::fail_step(RunOutputs& o, const Progress& progress, const std::string& why) const {
-  o.history.close();
   write_fields(o, "last_good");
-  write_pvd(o.dir / o.pvd_name, o.dumps);
-  // history.csv → history.failed.csv (steady.csv → steady.failed.csv): a failed record never looks whole.
-  if (fs::exists(o.history_tmp))
-    fs::rename(o.history_tmp, o.dir / (o.history_path.stem().string() + ".failed.csv"));
+  o.run.write_field_index();
   std::ostringstream msg;
   msg << "flow step " << loop_.step << ", t = " << loop_.t << " s: ";
   if (why.empty())
     msg << "element " << solver_->failed_element() << " inverted, emptied or non-finite";
   else
     msg << why;
-  msg << " (last good state in " << (o.dir / "fields/last_good.vtu").string() << ")";
+  msg << " (last good state in " << (o.run.dir() / RunWriter::field_file("last_good")).string() << ")";
   o.summary.steps = loop_.step - o.first_step;
-  write_run_json(o, progress, "failed", msg.str());
-  throw SimulationError(msg.str());
+  // history.csv → history.failed.csv (steady.csv → steady.failed.csv): a failed record never looks whole.
+  o.run.fail(msg.str(), outcome(o, progress, "failed", msg.str()));
 }
 
 RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bool converged,
                                      double converged_at) const {
   const LoopState& L = loop_;
-  o.history.close();
-  if (!o.history) throw OutputError(o.history_path.string() + ": write failed (disk full?)");
-  commit_file(o.history_path);
+  o.run.history_file().commit();
   // A run stopped early by the steadiness criterion never reaches time.end_s: the lines without `times` (scheduled at
   // the end) take their snapshot of the final, converged state instead; explicit later times are not sampled.
   if (converged)
@@ -845,16 +828,17 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
       const int line = o.probe_times[o.next_probe].second;
       if (flow_.lines[line].times.empty()) write_line_snapshot(o, line, L.t);
     }
-  write_text_file(o.dir / "line.csv", o.lines.str());
+  const fs::path& dir = o.run.dir();
+  write_text_file(dir / "line.csv", o.lines.str());
   write_fields(o, "final");
-  write_pvd(o.dir / "fields.pvd", o.dumps);
-  save_restart(o.dir / "restart.bin");
+  o.run.write_field_index();
+  save_restart(dir / "restart.bin");
   if (flow_.mesh_kind == "passage")
-    write_text_file(o.dir / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(*solver_), L.t));
+    write_text_file(dir / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(*solver_), L.t));
   RunSummary& summary = o.summary;
   summary.steps = L.step - o.first_step;
   summary.wall_s = progress.elapsed();
-  nlohmann::json& run_json = o.run_json;
+  nlohmann::json& run_json = o.run.record();
   run_json["t_end_s"] = L.t;
   run_json["ke_loss_remap_J"] = L.ke_loss;
   run_json["converged"] = converged;
@@ -885,7 +869,7 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
   }
   run_json["ns_per_element_step"] =
       summary.steps > 0 ? 1e9 * summary.wall_s / (static_cast<double>(summary.steps) * mesh_.num_elements()) : 0.0;
-  write_run_json(o, progress, "ok", "");
+  o.run.write_record(outcome(o, progress, "ok", ""));
   return summary;
 }
 

@@ -18,6 +18,7 @@
 #include "solver/fsi/reference_motion.hpp"
 #include "solver/io/flow_config.hpp"
 #include "solver/io/flow_outputs.hpp"
+#include "solver/io/run_writer.hpp"
 
 namespace tamale {
 
@@ -66,23 +67,21 @@ class FlowStudy {
   static constexpr std::array<const char*, 7> kAveraged{"mdot_in", "mdot_out", "pt_in", "pt_out", "pt_ratio", "p_exit",
                                                         "efficiency"};
   /// What one run() writes as it goes, and the record it ends with.
+  /// The flow columns of each history row: t [s] and kAveraged.
+  using AveragedRows = std::vector<std::array<double, 1 + kAveraged.size()>>;
+  /// What one run() writes as it goes, and the record it ends with.
   struct RunOutputs {
-    std::filesystem::path dir;           ///< the run directory
-    std::filesystem::path history_path;  ///< DIR/history.csv, written to history_tmp and renamed when the run ends
-    std::string history_tmp;
-    std::ofstream history;
+    explicit RunOutputs(RunWriter writer) : run(std::move(writer)) {}
+    RunWriter run;  ///< the run directory: history (or steady.csv), field dumps and their index, run.json
     std::vector<std::pair<double, int>> probe_times;  ///< line probes: (time [s], index in flow.lines), by time
     std::size_t next_probe = 0;                       ///< the first of probe_times not yet taken
     std::ostringstream lines;                         ///< line.csv so far
-    std::vector<std::array<double, 1 + kAveraged.size()>> averaged;  ///< t [s] and kAveraged of each history row
-    double last_residual = 0;                                         ///< residual of the last history row
-    FlowFields derived;                                               ///< buffers of write_fields
-    std::vector<std::pair<double, std::string>> dumps;  ///< (t [s], fields/NAME.vtu) of every dump: fields.pvd
-    nlohmann::json run_json;                                          ///< run.json so far
+    AveragedRows averaged;                            ///< kAveraged of each history row
+    double last_residual = 0;                         ///< residual of the last history row
+    FlowFields derived;                               ///< buffers of write_fields
     RunSummary summary;
     std::int64_t first_step = 0;  ///< loop_.step when this run started
     std::string dump_prefix = "step";  ///< fields/PREFIX_NNNNNN.vtu of the periodic dumps
-    std::string pvd_name = "fields.pvd";
   };
   /// The in-flow study's phases before the impulse (issue 12, paper p. 6-7): what they found, kept in restart.bin so
   /// that a run continued from relaxed.bin reports them too.
@@ -144,9 +143,10 @@ class FlowStudy {
   std::string restart_from_sha_;        ///< case SHA-256 of the run that wrote it
   double residual_rate_ = 1.0;          ///< flow-through rate (|u|₀ + c₀)/L normalising the residual [1/s]
   std::vector<double> rho_before_;      ///< element densities before a sampled step [kg/m³]
-  /// Creates `out` and writes what is known before the first step: run.json's header, mesh.vtu, history.csv's header
-  /// lines (the file stays open); sorts the line-probe times.
-  RunOutputs open_outputs(const std::filesystem::path& out, const std::string& history_name = "history.csv") const;
+  /// Creates `out` and writes what is known before the first step: run.json's header, mesh.vtu, the history's header
+  /// lines (HISTORY_NAME: the file stays open), the field dumps indexed by PVD_NAME; sorts the line-probe times.
+  RunOutputs open_outputs(const std::filesystem::path& out, const std::string& history_name = "history.csv",
+                          const std::string& pvd_name = "fields.pvd") const;
   /// The CFL factor at time t [s] (time.cfl_start → time.cfl over time.cfl_ramp_s).
   double cfl_at(double t) const;
   /// DIR/fields/NAME.vtu: velocity, density, pressure and the derived flow fields at the solver's current level
@@ -154,9 +154,9 @@ class FlowStudy {
   void write_fields(RunOutputs& o, const std::string& name) const;
   /// write_fields as fields/step_NNNNNN.vtu, NNNNNN = loop_.step.
   void write_step_fields(RunOutputs& o) const;
-  /// DIR/run.json with the given status ("ok", "failed") and error text.
-  void write_run_json(RunOutputs& o, const Progress& progress, const std::string& status,
-                      const std::string& error) const;
+  /// How the run went so far (status "ok" or "failed", error text), for run.json.
+  RunOutcome outcome(const RunOutputs& o, const Progress& progress, const std::string& status,
+                     const std::string& error) const;
   /// One history.csv row at the solver's current level (also kept for time_average); returns its steadiness measures.
   SteadySample sample_history(RunOutputs& o, double t, std::int64_t step, double dt, double residual) const;
   /// Adds `now` to the steadiness window (window_), drops samples older than time.steady_window_s, and tells whether
