@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "post/error.hpp"
@@ -25,14 +26,20 @@ class FigureWriter {
   /// Runs draw() (which renders the image), writes it as PNG and records it; analysis errors become skips.
   void figure(const std::string& file, const std::string& caption, const std::string& case_hash,
               const std::function<render::Image()>& draw) {
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      const render::Image img = draw();
-      render::write_png(img, dir_ / file, {caption, std::string("tamale-post ") + tamale::kVersion, case_hash});
-      records_.push_back({file, caption, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()});
-    } catch (const AnalysisError& e) {
-      skipped_.push_back(file + ": " + e.what());
-    }
+    record(file, caption, case_hash, [&] { return std::pair{draw(), std::vector<std::string>{}}; });
+  }
+  /// figure() for a plot: renders the spec draw() returns and records its legend entries and annotations as the
+  /// figure's labels (FigureRecord::labels).
+  void plot_figure(const std::string& file, const std::string& caption, const std::string& case_hash,
+                   const std::function<render::PlotSpec()>& draw) {
+    record(file, caption, case_hash, [&] {
+      const render::PlotSpec spec = draw();
+      std::vector<std::string> labels;
+      for (const auto& s : spec.series)
+        if (!s.label.empty()) labels.push_back(s.label);
+      for (const auto& a : spec.annotations) labels.push_back(a.text);
+      return std::pair{render::render_plot(spec).image, std::move(labels)};
+    });
   }
   /// Lists a figure that could not be drawn, with the reason, in index.md.
   void skip(const std::string& file, const std::string& why) { skipped_.push_back(file + ": " + why); }
@@ -50,6 +57,19 @@ class FigureWriter {
   const std::vector<std::string>& notes() const { return notes_; }
 
  private:
+  void record(const std::string& file, const std::string& caption, const std::string& case_hash,
+              const std::function<std::pair<render::Image, std::vector<std::string>>()>& draw) {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      auto [img, labels] = draw();
+      render::write_png(img, dir_ / file, {caption, std::string("tamale-post ") + tamale::kVersion, case_hash});
+      records_.push_back({file, caption, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                          std::move(labels)});
+    } catch (const AnalysisError& e) {
+      skipped_.push_back(file + ": " + e.what());
+    }
+  }
+
   std::filesystem::path dir_;
   const FigureOptions& options_;
   std::vector<FigureRecord> records_;

@@ -244,10 +244,12 @@ const std::vector<double>& ms_axis(const std::vector<double>& t, std::vector<dou
 
 using Writer = FigureWriter;
 
+// The options of every per-mode fit (FigureOptions::analysis, on the figures' column; unnamed modes are fitted as
+// bending, torsion in frequency order).
 AnalysisOptions analysis_options(const FigureOptions& o) {
-  AnalysisOptions a;
+  AnalysisOptions a = o.analysis;
   a.column = o.column;
-  a.names = {"bending", "torsion"};
+  if (a.names.empty()) a.names = {"bending", "torsion"};
   return a;
 }
 
@@ -259,15 +261,24 @@ std::string mode_name(std::size_t k, std::size_t n, const std::string& impulse) 
   return "mode " + std::to_string(k + 1);
 }
 
+// The display names of the modes an analysis found: the user's (FigureOptions::analysis.names, which the analysis
+// gave them), else mode_name's.
+template <class Mode>
+std::vector<std::string> shown_names(const std::vector<Mode>& modes, const std::string& impulse,
+                                     const FigureOptions& o) {
+  std::vector<std::string> names;
+  for (std::size_t k = 0; k < modes.size(); ++k)
+    names.push_back(o.analysis.names.empty() ? mode_name(k, modes.size(), impulse) : modes[k].name);
+  return names;
+}
+
 // The modes an impulse is meant to excite (the paper's Figs. 7, 9, 11 show those).
-std::vector<std::size_t> modes_to_show(std::size_t n, const std::string& impulse) {
+std::vector<std::size_t> modes_to_show(const std::vector<std::string>& names, const std::string& impulse) {
   std::vector<std::size_t> out;
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::string name = mode_name(k, n, impulse);
-    if (impulse == "both" || impulse.empty() || name == impulse) out.push_back(k);
-  }
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (impulse == "both" || impulse.empty() || names[k] == impulse) out.push_back(k);
   if (out.empty())
-    for (std::size_t k = 0; k < n; ++k) out.push_back(k);
+    for (std::size_t k = 0; k < names.size(); ++k) out.push_back(k);
   return out;
 }
 
@@ -278,8 +289,8 @@ std::string impulse_text(const std::string& impulse) {
 }
 
 // Figs. 4, 5: tip response of vacuum runs with one impulse mode at several speeds.
-r::Image draw_speed_overlay(const Writer& w, const std::vector<const Run*>& runs, const std::string& impulse,
-                            const Units& u, const std::string& column) {
+r::PlotSpec draw_speed_overlay(const Writer& w, const std::vector<const Run*>& runs, const std::string& impulse,
+                               const Units& u, const std::string& column) {
   r::PlotSpec p = w.plot();
   p.title = "Blade tip responses in a vacuum for " + impulse_text(impulse);
   p.x.label = "time [ms]";
@@ -296,11 +307,12 @@ r::Image draw_speed_overlay(const Writer& w, const std::vector<const Run*>& runs
     s.line_width = 2.2;
     p.series.push_back(std::move(s));
   }
-  return r::render_plot(p).image;
+  return p;
 }
 
 // Fig. 6: PSD with the detected peaks labelled and the filter cutoffs between them.
-r::Image draw_psd(const Writer& w, const Run& run, const ModesReport& rep, const Units& u) {
+r::PlotSpec draw_psd(const Writer& w, const Run& run, const ModesReport& rep, const Units& u) {
+  const std::vector<std::string> names = shown_names(rep.modes, run.impulse, w.options());
   r::PlotSpec p = w.plot();
   p.title = "Frequency response to " + impulse_text(run.impulse) + ", " + rpm_text(run.rpm) + ", vacuum";
   p.x.label = "frequency [Hz]";
@@ -337,19 +349,18 @@ r::Image draw_psd(const Writer& w, const Run& run, const ModesReport& rep, const
     const double y = bin < sp.psd.size() ? sp.psd[bin] * psd_scale : top;
     peaks.x.push_back(m.band.peak_hz);
     peaks.y.push_back(y);
-    p.annotations.push_back({m.band.peak_hz, y, fmt("%.0f Hz", m.band.peak_hz) + " (" +
-                             mode_name(k, rep.modes.size(), run.impulse) + ")"});
+    p.annotations.push_back({m.band.peak_hz, y, fmt("%.0f Hz", m.band.peak_hz) + " (" + names[k] + ")"});
     if (k + 1 < rep.modes.size())
       p.vlines.push_back({m.band.high_hz, "filter cutoff " + fmt("%.0f Hz", m.band.high_hz), {90, 90, 90, 255},
                           r::LineStyle::dashed, 2.0});
   }
   p.series.push_back(std::move(peaks));
-  return r::render_plot(p).image;
+  return p;
 }
 
 // Figs. 8, 10, 12: the raw tip responses of the vacuum and in-flow run.
-r::Image draw_pair_raw(const Writer& w, const Run& vac, const Run& flow, const Units& u, const std::string& column,
-                       const std::string& title) {
+r::PlotSpec draw_pair_raw(const Writer& w, const Run& vac, const Run& flow, const Units& u, const std::string& column,
+                          const std::string& title) {
   r::PlotSpec p = w.plot();
   p.title = title;
   p.x.label = "time [ms]";
@@ -359,13 +370,13 @@ r::Image draw_pair_raw(const Writer& w, const Run& vac, const Run& flow, const U
                       scaled(vac.series->column(column), u.scale), r::series_color(0), r::LineStyle::solid, 2.0});
   p.series.push_back({flow.named ? flow.name : "in flow", ms_axis(flow.series->t, tms),
                       scaled(flow.series->column(column), u.scale), r::series_color(1), r::LineStyle::dashed, 2.0});
-  return r::render_plot(p).image;
+  return p;
 }
 
 // Figs. 7, 9, 11, 13: one mode's filtered responses, the extracted peaks/troughs in the fit window and the
 // second-pass envelopes ±A exp(-t ω_n ζ) with the common A.
-r::Image draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const DampingReport& rep, std::size_t k,
-                        const Units& u, const std::string& title) {
+r::PlotSpec draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const DampingReport& rep, std::size_t k,
+                           const Units& u, const std::string& title) {
   const DampingMode& m = rep.modes[k];
   r::PlotSpec p = w.plot();
   p.title = title;
@@ -420,13 +431,13 @@ r::Image draw_pair_mode(const Writer& w, const Run& vac, const Run& flow, const 
       if (std::isfinite(y)) top = std::max(top, std::abs(y));
   p.y.min = -top * 1.15;
   p.y.max = top * 2.1;
-  return r::render_plot(p).image;
+  return p;
 }
 
 // Beside Figs. 7-13: the interface-work estimate's two fits on its window, the blade's smoothed vibration energy
 // against sum_k beta_k env_k^2, and the energy the air took (-smoothed interface work change) against
 // sum_k zeta_a,k X_k (interface_work.cpp).
-r::Image draw_interface_work(const Writer& w, const DampingReport& rep, const std::string& title) {
+r::PlotSpec draw_interface_work(const Writer& w, const DampingReport& rep, const std::string& title) {
   const InterfaceWorkEstimate& iw = rep.interface_work;
   r::PlotSpec p = w.plot();
   p.title = title;
@@ -456,7 +467,7 @@ r::Image draw_interface_work(const Writer& w, const DampingReport& rep, const st
       }
   p.y.min = bottom - 0.05 * (top - bottom);
   p.y.max = top + 0.6 * (top - bottom);  // room for the legend
-  return r::render_plot(p).image;
+  return p;
 }
 
 // ---------- the mesh set (Figs. 2, 3) ----------
@@ -623,8 +634,8 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     for (const Run* run : group) speeds += (speeds.empty() ? "" : ", ") + rpm_text(run->rpm);
     const std::string caption = "Blade tip responses in a vacuum for " + impulse_text(impulse) + ": " + speeds +
                                 overlay_ref.at(impulse);
-    w.figure(overlay_file.at(impulse), caption, group.front()->case_hash,
-             [&, g = group, imp = impulse] { return draw_speed_overlay(w, g, imp, u, options.column); });
+    w.plot_figure(overlay_file.at(impulse), caption, group.front()->case_hash,
+                  [&, g = group, imp = impulse] { return draw_speed_overlay(w, g, imp, u, options.column); });
   }
 
   // Fig. 6: PSD of the fastest vacuum torsion run (else both-impulse, else any).
@@ -637,12 +648,12 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
   if (psd_run) {
     const std::string file = "fig06_psd_" + (psd_run->impulse.empty() ? std::string("run") : psd_run->impulse) + "_" +
                              std::to_string(std::llround(psd_run->rpm)) + "rpm.png";
-    w.figure(file, "Frequency response to " + impulse_text(psd_run->impulse) + " of the blade at " +
-                       rpm_text(psd_run->rpm) + " in vacuum, peaks and filter cutoff (cf. Fig. 6)",
-             psd_run->case_hash, [&] {
-               const ModesReport rep = analyse_modes(*psd_run->series, aopt);
-               return draw_psd(w, *psd_run, rep, u);
-             });
+    w.plot_figure(file, "Frequency response to " + impulse_text(psd_run->impulse) + " of the blade at " +
+                            rpm_text(psd_run->rpm) + " in vacuum, peaks and filter cutoff (cf. Fig. 6)",
+                  psd_run->case_hash, [&] {
+                    const ModesReport rep = analyse_modes(*psd_run->series, aopt);
+                    return draw_psd(w, *psd_run, rep, u);
+                  });
   }
 
   // Figs. 7-13: each in-flow run paired with the vacuum run of the same impulse mode and speed (then the nearest
@@ -673,8 +684,8 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     if (before_no) {
       const std::string cap = "Tip leading-edge displacement for " + impulse_text(imp) + extra +
                               " before filtering (cf. Fig. " + std::to_string(before_no) + ")";
-      w.figure(fmt("fig%02.0f_", before_no) + tag + "_before_filtering.png", cap, fl->case_hash,
-               [&] { return draw_pair_raw(w, *vac, *fl, u, options.column, cap.substr(0, cap.find(" (cf."))); });
+      w.plot_figure(fmt("fig%02.0f_", before_no) + tag + "_before_filtering.png", cap, fl->case_hash,
+                    [&] { return draw_pair_raw(w, *vac, *fl, u, options.column, cap.substr(0, cap.find(" (cf."))); });
     }
     std::optional<DampingReport> rep;
     const auto analysed = [&]() -> const DampingReport& {
@@ -683,22 +694,22 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     };
     std::vector<std::size_t> shown;
     try {
-      shown = modes_to_show(analysed().modes.size(), imp);
+      shown = modes_to_show(shown_names(analysed().modes, imp, options), imp);
     } catch (const AnalysisError& e) {
       w.skip(fmt("fig%02.0f_", after_no) + tag + ".png", e.what());
       continue;
     }
     for (std::size_t k : shown) {
       const DampingReport& d = analysed();
-      const std::string mode = mode_name(k, d.modes.size(), imp);
+      const std::string mode = shown_names(d.modes, imp, options)[k];
       const bool single = shown.size() == 1 && (imp == "bending" || imp == "torsion");
       const std::string cap = "Tip LE displacement for " + impulse_text(imp) + extra + ", " + mode + " mode" +
                               (imp == "bending" ? "" : " after filtering") + ": ζ_a = " +
                               fmt("%.4g", d.modes[k].zeta_aero) + " (cf. Fig. " + std::to_string(after_no) + ")";
       const std::string file = fmt("fig%02.0f_", after_no) + tag + (single ? "" : "_" + mode) +
                                (imp == "bending" ? "_envelope_fit" : "_filtered") + ".png";
-      w.figure(file, cap, fl->case_hash,
-               [&] { return draw_pair_mode(w, *vac, *fl, d, k, u, cap.substr(0, cap.find(" (cf."))); });
+      w.plot_figure(file, cap, fl->case_hash,
+                    [&] { return draw_pair_mode(w, *vac, *fl, d, k, u, cap.substr(0, cap.find(" (cf."))); });
     }
     if (analysed().interface_work.available) {
       const std::string cap = "Energy the air takes from the blade, " + impulse_text(imp) + extra +
@@ -706,8 +717,9 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
                               (before_no == after_no ? "Fig. " + std::to_string(after_no)
                                                      : "Figs. " + std::to_string(before_no) + "-" +
                                                            std::to_string(after_no)) + ")";
-      w.figure("fig_interface_work_" + tag + ".png", cap, fl->case_hash,
-               [&] { return draw_interface_work(w, analysed(), "Energy taken by the air, " + impulse_text(imp) + extra); });
+      w.plot_figure("fig_interface_work_" + tag + ".png", cap, fl->case_hash, [&] {
+        return draw_interface_work(w, analysed(), "Energy taken by the air, " + impulse_text(imp) + extra);
+      });
     }
   }
 

@@ -62,20 +62,21 @@ void write_json(const nlohmann::json& j, const std::string& file) {
   write_text_atomic(file, j.dump(2) + "\n");
 }
 
-struct AnalysisArgs {
-  std::string column = "tip_le_normal", names;
+// The options that choose and fit the modes (spectral peaks, mode names, windows, the interface-work energy): one
+// definition for modes, damping and figures, so that a figure's per-mode fit is the damping table's for the same
+// options. The mode names are given by `names_flags` (damping and modes: --names or --mode-names; figures, whose
+// --names names the runs: --mode-names).
+struct ModeSelectionArgs {
+  std::string names;
   std::vector<std::string> windows, frequency_windows;
-  std::string json;
   std::string iw_energy = "kinetic";
   PeakOptions peaks;
 
-  void add_to(CLI::App* app) {
-    app->add_option("--column", column, "history column analysed")->capture_default_str();
-    app->add_option("--names", names, "labels of the modes in frequency order, e.g. bending,torsion");
+  void add_to(CLI::App* app, const std::string& names_flags) {
+    app->add_option(names_flags, names, "labels of the modes in frequency order, e.g. bending,torsion");
     app->add_option("--window", windows,
                     "damping-fit window MODE=T0:T1 [s] (MODE: name or 1-based index; default: paper p. 8-9)");
     app->add_option("--freq-window", frequency_windows, "natural-frequency window MODE=T0:T1 [s] (default: paper p. 8)");
-    app->add_option("--json", json, "also write the results as JSON to FILE ('-' for stdout only)");
     app->add_option("--fmin", peaks.min_frequency_hz, "ignore spectral peaks below HZ (always: below 3/T)")
         ->check(CLI::NonNegativeNumber);
     app->add_option("--fmax", peaks.max_frequency_hz, "ignore spectral peaks above HZ (0: Nyquist)")
@@ -84,8 +85,8 @@ struct AnalysisArgs {
                     "analyse only the N lowest significant modes (0: all); a failure on any of them is an error")
         ->check(CLI::NonNegativeNumber);
     app->add_option("--iw-energy", iw_energy,
-                    "damping: the vibration energy the interface-work estimate fits the modes to: 'kinetic' (2 x "
-                    "kinetic) or 'kinetic+strain' (less the first sample)")
+                    "the vibration energy the interface-work estimate fits the modes to: 'kinetic' (2 x kinetic) or "
+                    "'kinetic+strain' (less the first sample)")
         ->capture_default_str()
         ->check(CLI::IsMember({"kinetic", "kinetic+strain"}));
     app->add_option("--min-peak", peaks.min_relative_to_strongest,
@@ -93,9 +94,8 @@ struct AnalysisArgs {
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
   }
-  [[nodiscard]] AnalysisOptions options() const {
-    AnalysisOptions o;
-    o.column = column;
+  /// Sets the mode-selection part of `o` (its column and everything else are left as they are).
+  void apply_to(AnalysisOptions& o) const {
     o.names = split_names(names);
     o.fit_windows = parse_windows(windows, "--window");
     o.frequency_windows = parse_windows(frequency_windows, "--freq-window");
@@ -105,6 +105,23 @@ struct AnalysisArgs {
     o.peaks = peaks;
     o.interface_work.energy =
         iw_energy == "kinetic+strain" ? VibrationEnergy::kinetic_plus_strain : VibrationEnergy::twice_kinetic;
+  }
+};
+
+struct AnalysisArgs {
+  std::string column = "tip_le_normal";
+  std::string json;
+  ModeSelectionArgs selection;
+
+  void add_to(CLI::App* app) {
+    app->add_option("--column", column, "history column analysed")->capture_default_str();
+    selection.add_to(app, "--names,--mode-names");
+    app->add_option("--json", json, "also write the results as JSON to FILE ('-' for stdout only)");
+  }
+  [[nodiscard]] AnalysisOptions options() const {
+    AnalysisOptions o;
+    o.column = column;
+    selection.apply_to(o);
     return o;
   }
 };
@@ -155,6 +172,8 @@ int main(int argc, char** argv) {
   figures->add_option("--height", figure_options.height, "image height [px]")->capture_default_str();
   figures->add_option("--column", figure_options.column, "history column")->capture_default_str();
   figures->add_option("--names", figure_names, "legend names of the runs, comma separated");
+  ModeSelectionArgs figure_modes;  // the per-mode fits of Figs. 6-13 and fig_interface_work, as damping's
+  figure_modes.add_to(figures, "--mode-names");
 #endif
 
   try {
@@ -197,6 +216,7 @@ int main(int argc, char** argv) {
 #ifdef TAMALE_HAVE_FIGURES
     else if (figures->parsed()) {
       figure_options.names = split_names(figure_names);
+      figure_modes.apply_to(figure_options.analysis);
       std::vector<std::filesystem::path> runs(figure_runs.begin(), figure_runs.end());
       for (const auto& f : write_figures(runs, figure_dir, figure_options))
         std::cout << f.file << "  " << f.caption << " (" << f.seconds << " s)\n";

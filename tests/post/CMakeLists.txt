@@ -6,6 +6,11 @@ tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit
 tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp
   test_interface_work.cpp)
 target_compile_definitions(tamale_post_verification PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# tamale-post figures with damping's mode options (FigureOptions::analysis): once post/ builds tamale::post_figures.
+if(TARGET tamale::post_figures)
+  tamale_add_test(tamale_post_figure_modes verification test_figure_modes.cpp)
+  target_link_libraries(tamale_post_figure_modes PRIVATE tamale::post_figures)
+endif()
 
 add_executable(tamale_post_make_reference make_reference.cpp)
 target_link_libraries(tamale_post_make_reference PRIVATE tamale::post tamale::options tamale::warnings)
@@ -43,6 +48,20 @@ set_tests_properties(post_cli_modes_table2_layout PROPERTIES LABELS cli
 add_test(NAME post_cli_damping_table4_layout COMMAND ${post_cli} damping --vacuum ${post_data}/reference-run --flow ${post_data}/reference-flow)
 set_tests_properties(post_cli_damping_table4_layout PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "zeta_a = zeta_tot - zeta_v \\(eq. 22\\) \\| 0.0013[0-9]* [^|]*\\| 0.00[45]")
+
+# figures takes damping's mode options (--mode-names beside its own --names for the runs' legend) and draws only the
+# modes they select; damping takes --mode-names as well as --names.
+if(TARGET tamale::post_figures)
+  add_test(NAME post_cli_figures_mode_options COMMAND ${post_cli} figures ${post_data}/reference-run
+    ${post_data}/reference-flow -o ${PROJECT_BINARY_DIR}/tests/post_figures_mode_options --names vac,fl
+    --mode-names bending --max-modes 1 --width 320 --height 200)
+  set_tests_properties(post_cli_figures_mode_options PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "fig11_impulse_bending_filtered.png [^\n]*ζ_a = 0.001301 " FAIL_REGULAR_EXPRESSION "torsion")
+endif()
+add_test(NAME post_cli_damping_mode_names COMMAND ${post_cli} damping --vacuum ${post_data}/reference-run
+  --flow ${post_data}/reference-flow --mode-names bending --max-modes 1)
+set_tests_properties(post_cli_damping_mode_names PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "zeta_a = zeta_tot - zeta_v \\(eq. 22\\) \\| 0.001301 " FAIL_REGULAR_EXPRESSION "mode2|\\| bending \\| torsion")
 
 # A real solver run (tests/data/solver-reference, see its README.md): the chain finds bending and torsion and exits
 # 0; with every peak kept (the original failure: a weak high mode aborted the analysis) it still exits 0.

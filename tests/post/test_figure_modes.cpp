@@ -1,0 +1,165 @@
+// tamale-post figures fits its per-mode figures with the options of tamale-post damping (FigureOptions::analysis,
+// the CLI's --mode-names, --max-modes, --window, ...). The pair: a bending impulse at 20,000 rpm, in vacuum and in
+// flow (with the blade energy and interface_work columns, so the interface-work figure is drawn), whose records also
+// carry a weak second mode at 2670 Hz. By default the figures find and fit both modes; with the mode names
+// "bending" and max_modes 1, every ζ the figures print (Fig. 7's caption, the interface-work fit label, Fig. 6's
+// peak labels) must be the damping analysis' with the same options, and no second mode may appear.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "post/damping.hpp"
+#include "post/figures.hpp"
+#include "post/series.hpp"
+#include "tests/post/coupled.hpp"
+#include "tests/post/synthetic.hpp"
+#include "tests/render/scratch.hpp"
+
+namespace fs = std::filesystem;
+using namespace tamale::post;
+
+namespace {
+
+// The process's scratch directory is removed when it ends.
+const auto* const kCleanup = tamale::test::remove_scratch_at_exit("tamale_figure_modes_");
+
+struct Pair {
+  fs::path vacuum, flow;
+};
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = tamale::test::scratch_root("tamale_figure_modes_") / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write_history(const fs::path& dir, Series s, const std::string& medium) {
+  s.metadata["medium"] = medium;
+  s.metadata["impulse_mode"] = "bending";
+  s.metadata["rpm"] = "20000";
+  fs::create_directories(dir);
+  std::ofstream(dir / "history.csv") << synthetic::history_csv(s);
+}
+
+// Bending 1310 Hz (zeta_v 0.002, zeta_a 0.0013) and the weak mode 2670 Hz (zeta_v 0.005, zeta_a 0.002) at 30 % of
+// the bending amplitude: its PSD peak is a few % of the bending peak's, above the default significance of 1 %.
+Pair write_pair(const fs::path& root) {
+  synthetic::Coupled flow;
+  flow.modes = {{1310, 0.002, 0.0013, 3.0e-4, 1.2e4}, {2670, 0.005, 0.002, 0.9e-4, 3.0e4}};
+  synthetic::SyntheticSignal vacuum;
+  for (const auto& m : flow.modes) vacuum.modes.push_back({m.frequency_hz, m.zeta_v, m.amplitude});
+  const Pair p{root / "vacuum_bending", root / "flow_bending"};
+  write_history(p.vacuum, vacuum.series(), "vacuum");
+  write_history(p.flow, flow.series(), "flow");
+  return p;
+}
+
+std::string g4(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+FigureOptions small() {
+  FigureOptions o;
+  o.width = 400;
+  o.height = 250;
+  return o;
+}
+
+const FigureRecord& record(const std::vector<FigureRecord>& recs, const std::string& file) {
+  const auto it = std::find_if(recs.begin(), recs.end(), [&](const FigureRecord& r) { return r.file == file; });
+  if (it == recs.end()) throw std::runtime_error(file + " was not drawn");
+  return *it;
+}
+
+// The interface-work figure's fit label ("fit Σ ζ_a,k ∫2ω_k E_k dt: bending ζ_a = ...").
+std::string fit_label(const FigureRecord& r) {
+  for (const auto& l : r.labels)
+    if (l.rfind("fit Σ", 0) == 0) return l;
+  return "";
+}
+
+}  // namespace
+
+TEST(FigureModeOptions, MaxModesOneGivesTheDampingTablesZeta) {
+  const Pair p = write_pair(scratch("runs_max1"));
+  FigureOptions o = small();
+  o.analysis.names = {"bending"};
+  o.analysis.peaks.max_modes = 1;
+  const auto recs = write_figures({p.vacuum, p.flow}, scratch("out_max1"), o);
+
+  // tamale-post damping --names bending --max-modes 1 on the same pair.
+  const DampingReport d = analyse_damping(read_series(p.vacuum), read_series(p.flow), o.analysis);
+  ASSERT_EQ(d.modes.size(), 1U);
+  ASSERT_TRUE(std::isfinite(d.modes[0].zeta_aero_iw));
+  std::printf("damping --max-modes 1: zeta_a %.5f, interface work %.5f\n", d.modes[0].zeta_aero,
+              d.modes[0].zeta_aero_iw);
+
+  const FigureRecord& iw = record(recs, "fig_interface_work_bending.png");
+  EXPECT_EQ(fit_label(iw), "fit Σ ζ_a,k ∫2ω_k E_k dt: bending ζ_a = " + g4(d.modes[0].zeta_aero_iw));
+  const FigureRecord& fig07 = record(recs, "fig07_bending_envelope_fit.png");
+  EXPECT_NE(fig07.caption.find("bending mode: ζ_a = " + g4(d.modes[0].zeta_aero) + " "), std::string::npos)
+      << fig07.caption;
+  const FigureRecord& psd = record(recs, "fig06_psd_bending_20000rpm.png");
+  std::vector<std::string> peaks;
+  for (const auto& l : psd.labels)
+    if (l.find(" Hz (") != std::string::npos) peaks.push_back(l);
+  ASSERT_EQ(peaks.size(), 1U);
+  EXPECT_NE(peaks[0].find("(bending)"), std::string::npos) << peaks[0];
+  for (const auto& r : recs) {
+    EXPECT_EQ(r.caption.find("torsion"), std::string::npos) << r.file << ": " << r.caption;
+    for (const auto& l : r.labels) EXPECT_EQ(l.find("torsion"), std::string::npos) << r.file << ": " << l;
+  }
+}
+
+// What the options are for: the defaults fit the weak mode as "torsion", and the bending interface-work zeta_a then
+// differs from the one-mode answer (the defaults are damping's with --names bending,torsion).
+TEST(FigureModeOptions, DefaultsFitTheWeakSecondMode) {
+  const Pair p = write_pair(scratch("runs_default"));
+  const auto recs = write_figures({p.vacuum, p.flow}, scratch("out_default"), small());
+  AnalysisOptions two;
+  two.names = {"bending", "torsion"};
+  const DampingReport d2 = analyse_damping(read_series(p.vacuum), read_series(p.flow), two);
+  ASSERT_EQ(d2.modes.size(), 2U);
+  AnalysisOptions one;
+  one.names = {"bending"};
+  one.peaks.max_modes = 1;
+  const DampingReport d1 = analyse_damping(read_series(p.vacuum), read_series(p.flow), one);
+  ASSERT_EQ(d1.modes.size(), 1U);
+  std::printf("interface-work zeta_a of bending: two modes %.5f, one mode %.5f\n", d2.modes[0].zeta_aero_iw,
+              d1.modes[0].zeta_aero_iw);
+  ASSERT_NE(g4(d2.modes[0].zeta_aero_iw), g4(d1.modes[0].zeta_aero_iw));
+  EXPECT_EQ(fit_label(record(recs, "fig_interface_work_bending.png")),
+            "fit Σ ζ_a,k ∫2ω_k E_k dt: bending ζ_a = " + g4(d2.modes[0].zeta_aero_iw) +
+                ", torsion ζ_a = " + g4(d2.modes[1].zeta_aero_iw));
+}
+
+// Mode names label the figures, and a damping-fit window reaches the fit as it reaches damping's.
+TEST(FigureModeOptions, NamesAndWindowsReachTheFits) {
+  const Pair p = write_pair(scratch("runs_named"));
+  FigureOptions o = small();
+  o.analysis.names = {"first", "second"};
+  o.analysis.fit_windows["first"] = {0.002, 0.008};
+  const auto recs = write_figures({p.vacuum, p.flow}, scratch("out_named"), o);
+  const DampingReport d = analyse_damping(read_series(p.vacuum), read_series(p.flow), o.analysis);
+  ASSERT_EQ(d.modes.size(), 2U);
+  EXPECT_DOUBLE_EQ(d.modes[0].vacuum.fit_window.begin, 0.002);
+  // Neither name is the impulse's, so both modes are drawn, each named.
+  const FigureRecord& first = record(recs, "fig07_bending_first_envelope_fit.png");
+  EXPECT_NE(first.caption.find("first mode: ζ_a = " + g4(d.modes[0].zeta_aero) + " "), std::string::npos)
+      << first.caption;
+  const FigureRecord& second = record(recs, "fig07_bending_second_envelope_fit.png");
+  EXPECT_NE(second.caption.find("second mode: ζ_a = " + g4(d.modes[1].zeta_aero) + " "), std::string::npos)
+      << second.caption;
+  EXPECT_EQ(fit_label(record(recs, "fig_interface_work_bending.png")),
+            "fit Σ ζ_a,k ∫2ω_k E_k dt: first ζ_a = " + g4(d.modes[0].zeta_aero_iw) +
+                ", second ζ_a = " + g4(d.modes[1].zeta_aero_iw));
+}
