@@ -97,6 +97,15 @@ StudyConfig read_config(CaseReader& r) {
                                    "converged also needs |out-of-balance force| below this fraction of the centripetal load");
   rx.max_time_s = r.number("relax.max_time_s", 0.05, 0, 100, "s", "simulated-time budget of the relaxation (not converged by then: error)");
   rx.min_stops = static_cast<int>(r.integer("relax.min_stops", 3, 1, 10000, "least number of kinetic-energy stops"));
+  rx.damped = r.choice("relax.method", "stops", {"stops", "damped"},
+                       "stops: the paper's kinetic-energy stops; damped: mass-proportional damping critical at "
+                       "relax.damping_frequency_hz (for an undamped blade in flow, where stops stall)") == "damped";
+  rx.damping_frequency_hz = r.number("relax.damping_frequency_hz", 0.0, 0, 1e7, "Hz",
+                                     "relax.method = damped: the blade's lowest natural frequency at the speed "
+                                     "(tamale modal, or the vacuum run's bending peak)");
+  if (rx.damped && !(rx.damping_frequency_hz > 0))
+    r.error("relax.damping_frequency_hz", "relax.method = \"damped\" needs the blade's lowest natural frequency "
+                                          "(tamale modal CASE --rpm RPM gives it)");
 
   TimeConfig& t = c.time;
   t.end_s = r.number("time.end_s", std::nullopt, 0, 1e3, "s", "simulated time after the impulse starts");

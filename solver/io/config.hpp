@@ -61,6 +61,10 @@ struct RelaxConfig {
   double residual_tolerance = 1e-3;  ///< ... and the out-of-balance force below this fraction of the load
   double max_time_s = 0.05;
   int min_stops = 3;
+  /// relax.method = "damped": no stops, mass-proportional damping critical at damping_frequency_hz instead
+  /// (time/dynamic_relaxation.hpp); "stops" (false): the paper's kinetic-energy stops.
+  bool damped = false;
+  double damping_frequency_hz = 0;  ///< the blade's lowest natural frequency (relax.method = "damped") [Hz]
 };
 
 struct TimeConfig {

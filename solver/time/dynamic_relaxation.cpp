@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "solver/boundary/rotating_frame.hpp"
@@ -76,6 +77,27 @@ void set_step_displacement(LagrangeSolver& s, Medium medium, const std::vector<d
   }
 }
 
+// relax.method = "damped": eq. (17) with mass-proportional damping c = 2ω₁ (critical for the lowest mode, of ω₁; every
+// mode then decays as e^{−ω₁t}), applied to the medium's u^{n+1/2} after the step as the factor (1 − ω₁Δt)/(1 + ω₁Δt)
+// of the velocity update's implicit damping term. Kinetic-energy stops stall where a flow keeps feeding an undamped
+// blade's high modes: a stop every few steps at their peaks, the bending mode never gathering speed (the coarse
+// assumed-strain blade in flow: 8,404 stops in 2 ms, the tip creeping 6e-8 m per 0.1 ms, residual 0.024). Damping
+// does not wait for a peak. ω₁ must be the lowest mode's: the released blade's first kinetic-energy peak is its
+// radial stretch (measured: a quarter period of 6.7 µs, 37 kHz, on the 8 × 6 blade), and damping critical for that
+// overdamps bending into a creep (a million steps to 1e-4).
+void damp_medium(LagrangeSolver& s, Medium medium, double omega1, double dt) {
+  NodeFields& n = s.nodes();
+  const auto& of = s.node_medium();
+  const std::uint8_t id = static_cast<std::uint8_t>(medium);
+  const double f = (1.0 - omega1 * dt) / (1.0 + omega1 * dt);
+  for (Index i = 0; i < n.size(); ++i) {
+    if (of[i] != id) continue;
+    n.cur.vx[i] *= f;
+    n.cur.vy[i] *= f;
+    n.cur.vz[i] *= f;
+  }
+}
+
 }  // namespace
 
 RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& tc, const RelaxConfig& c, bool& ok,
@@ -96,6 +118,11 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   double t = 0, last_ke = 0, peak_max = 0;
   long step = 0;
   auto passes = [&] { return r.stops >= c.min_stops && r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance; };
+  // relax.method = "damped" (damp_medium): no stops; damping critical at ω₁ from the release, the test every
+  // `check_every` steps (a sixteenth of ω₁'s period at the first step's size), the kinetic energy against its largest.
+  const double omega1 = c.damped ? 2.0 * std::numbers::pi * c.damping_frequency_hz : 0.0;
+  long check_every = 0, next_check = 0;
+  r.omega1 = omega1;
   // PeakAtRest: u^{n-1/2} of the medium (the step before the last) and the step sizes Δt^{n-1}, Δt^n.
   const Index nn = s.nodes().size();
   std::vector<double> u_before, delta;
@@ -135,6 +162,21 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
       break;
     }
     const double ke = s.last_work(medium).kinetic;
+    if (omega1 > 0) {  // damped: no stops
+      damp_medium(s, medium, omega1, dt);
+      peak_max = std::max(peak_max, ke);
+      if (check_every == 0) check_every = next_check = std::max(1L, std::lround(std::numbers::pi / (8.0 * omega1 * dt)));
+      if (step >= next_check) {
+        next_check = step + check_every;
+        r.final_peak_ratio = ke / peak_max;
+        r.residual = residual ? residual() : out_of_balance_ratio(s, medium);
+        if (r.final_peak_ratio < c.tolerance && r.residual < c.residual_tolerance) {
+          r.converged = true;
+          break;
+        }
+      }
+      continue;
+    }
     if (ke < last_ke) {  // past a kinetic-energy peak: stop the structure there
       peak_max = std::max(peak_max, last_ke);
       ++r.stops;

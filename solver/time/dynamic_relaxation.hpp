@@ -3,6 +3,9 @@
 // Converged when, at a stop, the kinetic-energy peak is below `tolerance` times the largest peak AND the out-of-balance
 // force is below `residual_tolerance` times the centripetal load (after at least `min_stops` stops). The force test is
 // the one that proves equilibrium: stops at small high-frequency peaks alone can pass the energy test early.
+// relax.method = "damped" (RelaxConfig::damped): no stops but mass-proportional damping critical for the lowest mode
+// (relax.damping_frequency_hz), the tests every sixteenth of its period, the kinetic energy against its largest. For
+// an undamped blade in flow, whose stops stall (dynamic_relaxation.cpp).
 #pragma once
 #include <functional>
 
@@ -19,6 +22,7 @@ struct RelaxationResult {
   double time_s = 0, final_peak_ratio = 0;
   double residual = 0;  ///< |out-of-balance force| / |centripetal load| at the last stop
   double dt_prev = 0;   ///< the last step taken [s] (a following phase continues the staggered steps from it)
+  double omega1 = 0;    ///< relax.method = "damped": the circular frequency its damping is critical for [rad/s]
 };
 
 

@@ -15,6 +15,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/passage/CMakeLists.txt)
 endif()
 tamale_add_test(tamale_solver_robustness cli robustness_test.cpp)  # robustness (issue 15)
 tamale_add_test(tamale_assumed_strain verification assumed_strain_test.cpp)
+target_link_libraries(tamale_assumed_strain PRIVATE tamale_modal)  # the damped relaxation's frequency
 include(${CMAKE_CURRENT_SOURCE_DIR}/loaded_machine_test.cmake)  # issue 14: the wait policy tamale run starts with
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fsi/CMakeLists.txt)
   add_subdirectory(fsi)  # the coupled model (issue 11)

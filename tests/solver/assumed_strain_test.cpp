@@ -17,6 +17,7 @@
 #include "solver/lagrange/hourglass.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
 #include "solver/mesh/generators.hpp"
+#include "solver/modal/modal.hpp"
 #include "solver/time/dynamic_relaxation.hpp"
 #include "test_support.hpp"
 
@@ -442,11 +443,13 @@ TEST(AssumedStrainBlade, NoHourglassGrowthAtTwentyThousandRpmThroughRelaxationAn
 }
 
 // The peak-at-rest kinetic-energy stop (time/dynamic_relaxation.hpp, KineticStop::PeakAtRest: the in-flow study's
-// stop for the undamped element): the static equilibrium does not depend on how the motion is stopped, so the blade
-// at 20,000 rpm relaxed with it comes to the same steady deflection as with the as-built stop (within what the
-// force test leaves: residual 1e-4 of the centripetal load), at rest, and with every stop leaving less kinetic energy
-// than the peak it stopped (the final peak ratio falls to the tolerance).
-TEST(AssumedStrainBlade, PeakAtRestStopRelaxesToTheSameSteadyState) {
+// stop for the undamped element) and relax.method = "damped" (no stops; damping critical at the lowest natural
+// frequency, here from the modal analysis of the relaxed blade): the static equilibrium does not depend on how the
+// motion is taken out, so the blade at 20,000 rpm relaxed any way comes to the same steady deflection as with the
+// as-built stop (within what the force test leaves: residual 1e-4 of the centripetal load), at rest, and with every
+// stop leaving less kinetic energy than the peak it stopped (the final peak ratio falls to the tolerance). Damped,
+// the residual falls as e^{−ω₁t}: to 1e-5 in about ln(1e5)/ω₁ (the bound allows twice that).
+TEST(AssumedStrainBlade, StopsAndDampingRelaxToTheSameSteadyState) {
   StudyConfig cfg;
   cfg.mesh.span_elements = 8;
   cfg.mesh.chord_elements = 6;
@@ -459,11 +462,17 @@ TEST(AssumedStrainBlade, PeakAtRestStopRelaxesToTheSameSteadyState) {
   rc.tolerance = 1e-6;
   rc.residual_tolerance = 1e-4;
   rc.max_time_s = 0.05;
-  auto relaxed = [&](KineticStop stop, RelaxationResult& r) {
+  double f1 = 0;  // the relaxed blade's lowest natural frequency [Hz] (the as-built run's modal analysis)
+  auto relaxed = [&](KineticStop stop, RelaxationResult& r, bool damped = false) {
     LagrangeSolver s(mesh, make_solid_blocks(mesh, cfg.structure), omega);
     for (Index i : mesh.node_set("hub")) s.nodes().fixed[i] = 7;
     bool ok = true;
-    r = relax_dynamically(s, TimeStepController{0.9, 1e-5, 1.1}, rc, ok, {}, Medium::Solid, 0, {}, stop);
+    RelaxConfig method = rc;
+    method.damped = damped;
+    method.damping_frequency_hz = f1;
+    if (damped) method.residual_tolerance = 1e-5;  // cheap for it: e^{−ω₁t}
+    r = relax_dynamically(s, TimeStepController{0.9, 1e-5, 1.1}, method, ok, {}, Medium::Solid, 0, {}, stop);
+    if (f1 == 0) f1 = compute_modes(s, 1, {})[0].frequency_hz;
     EXPECT_TRUE(ok);
     double vmax = 0;
     for (Index i = 0; i < s.nodes().size(); ++i)
@@ -472,14 +481,22 @@ TEST(AssumedStrainBlade, PeakAtRestStopRelaxesToTheSameSteadyState) {
     return std::array<double, 2>{probes.normal_displacement(s.nodes(), probes.le),
                                  probes.normal_displacement(s.nodes(), probes.mid)};
   };
-  RelaxationResult as_built, at_rest;
+  RelaxationResult as_built, at_rest, damped;
   const auto a = relaxed(KineticStop::ZeroVelocity, as_built);
   const auto b = relaxed(KineticStop::PeakAtRest, at_rest);
+  const auto d = relaxed(KineticStop::PeakAtRest, damped, true);
   std::printf("relaxed tip LE / mid [cm]: as built %.6f / %.6f (%d stops, %ld steps, residual %.2e), peak at rest "
-              "%.6f / %.6f (%d stops, %ld steps, residual %.2e)\n", 100 * a[0], 100 * a[1], as_built.stops,
-              as_built.steps, as_built.residual, 100 * b[0], 100 * b[1], at_rest.stops, at_rest.steps, at_rest.residual);
+              "%.6f / %.6f (%d stops, %ld steps, residual %.2e), damped %.6f / %.6f (%d stops, %ld steps, residual "
+              "%.2e, at %.1f Hz)\n", 100 * a[0], 100 * a[1], as_built.stops, as_built.steps, as_built.residual, 100 * b[0],
+              100 * b[1], at_rest.stops, at_rest.steps, at_rest.residual, 100 * d[0], 100 * d[1], damped.stops,
+              damped.steps, damped.residual, f1);
   EXPECT_TRUE(as_built.converged);
   EXPECT_TRUE(at_rest.converged) << "residual " << at_rest.residual;
+  EXPECT_TRUE(damped.converged) << "residual " << damped.residual;
+  EXPECT_EQ(damped.stops, 0);
+  EXPECT_LT(damped.time_s, 2 * std::log(1e5) / (2 * std::numbers::pi * f1));
+  EXPECT_NEAR(d[0], a[0], 1e-3 * std::fabs(a[0]));
+  EXPECT_NEAR(d[1], a[1], 1e-3 * std::fabs(a[1]));
   EXPECT_GT(std::fabs(a[0]), 1e-4);  // the centripetal load does deflect the blade (not a trivial equilibrium)
   // A force residual below 1e-4 of the load leaves each state a few 1e-4 from the equilibrium (measured: 4.5e-4
   // apart at the LE); 1e-3 allows both and catches a stop that settles elsewhere.

@@ -115,3 +115,18 @@ TEST(CaseFile, OverridesReachArraysOfTablesByIndex) {
     }
   }
 }
+
+// relax.method = "damped" is critical damping at a frequency the user must give (the blade's lowest): without it, an
+// input error naming the key and where to get the number, not a silent default.
+TEST(CaseFile, DampedRelaxationNeedsTheBladesFrequency) {
+  const std::string p = write_case("damped", kGood);
+  const std::string e = error_of(p, {"relax.method=damped"});
+  EXPECT_NE(e.find("key 'relax.damping_frequency_hz'"), std::string::npos) << e;
+  EXPECT_NE(e.find("tamale modal"), std::string::npos) << e;
+  CaseReader r(p, {"relax.method=damped", "relax.damping_frequency_hz=1388"});
+  const StudyConfig c = read_config(r);
+  r.finish();
+  EXPECT_TRUE(c.relax.damped);
+  EXPECT_EQ(c.relax.damping_frequency_hz, 1388.0);
+  EXPECT_EQ(error_of(p), "");  // the default: the paper's stops, no frequency needed
+}

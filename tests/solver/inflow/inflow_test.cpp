@@ -198,3 +198,42 @@ TEST(InFlow, CoarsePassageStudy) {
 }
 
 }  // namespace
+
+// Issue 13: the undamped (assumed-strain) blade in flow. Its kinetic-energy stops stall: the flow keeps its high modes
+// ringing, a stop fires every ~8 steps at their peaks and the bending mode never gathers speed (measured on this
+// passage after a 4 ms held phase: 8,404 stops in 2 ms, residual 0.024, the tip LE creeping 6e-8 m per 0.1 ms).
+// relax.method = "damped", critical at the blade's bending frequency (1387 Hz: the coarse assumed-strain blade at
+// 20,000 rpm in vacuum, cases/transonic-rotor/README.md), settles it as e^{−ω₁t}: below the case's 5e-3 of the
+// centripetal load within 2 ln(1/5e-3)/ω₁ ≈ 1.2 ms, with no stop, the air bending the blade further toward its suction
+// side than the same blade relaxed in vacuum.
+TEST(InFlow, DampedRelaxationSettlesTheUndampedBlade) {
+  const std::string as = " --set structure.hourglass=assumed_strain";
+  const std::string f = out_dir("damped"), v = out_dir("damped_vacuum");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + f + kCoarse + as +
+                " --threads 1 --set fsi.steady_time_s=1e-3 --set output.average_window_s=2e-4"
+                " --set relax.method=damped --set relax.damping_frequency_hz=1387 --set relax.max_time_s=1.5e-3"
+                " --set time.end_s=1e-5"),
+            0);
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/vacuum.toml -o " + v + kCoarseBlade + as +
+                " --set relax.residual_tolerance=1e-2 --set relax.tolerance=1e-4 --set time.end_s=1e-5"),
+            0);
+  const auto j = run_json(f);
+  const auto& relax = j.at("pre_impulse").at("relax");
+  const double omega1 = 2 * M_PI * 1387;
+  std::printf("damped in flow: %g stops, %.3f ms, residual %.2e; design point %+.3f %% mdot, %+.3f %% pt ratio\n",
+              relax["stops"].get<double>(), 1e3 * relax["time_s"].get<double>(), relax["residual"].get<double>(),
+              100 * j["pre_impulse"]["design_point_change"]["mdot"].get<double>(),
+              100 * j["pre_impulse"]["design_point_change"]["pt_ratio"].get<double>());
+  EXPECT_TRUE(relax.at("converged").get<bool>());
+  EXPECT_EQ(relax.at("stops").get<double>(), 0.0);
+  EXPECT_LT(relax.at("residual").get<double>(), 5e-3);
+  EXPECT_LT(relax.at("time_s").get<double>(), 2 * std::log(1 / 5e-3) / omega1);
+  // The 1 ms held phase is the passage's start-up, not yet its design point (mass flow still 10 % off), so the design
+  // point is not tested here (after the 4 ms held phase: +0.05 % mass flow, +0.14 % pressure ratio, 0.68 ms).
+  const auto jv = run_json(v)["steady_tip_normal_displacement_m"];
+  const auto jf = j["steady_tip_normal_displacement_m"];
+  for (const char* k : {"leading_edge", "midchord"}) {
+    std::printf("%s: vacuum %.5f cm, flow %.5f cm\n", k, 100 * jv[k].get<double>(), 100 * jf[k].get<double>());
+    EXPECT_GT(jf[k].get<double>(), jv[k].get<double>() + 1e-5) << k;
+  }
+}
