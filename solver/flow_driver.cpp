@@ -575,8 +575,8 @@ double FlowStudy::blade_out_of_balance() const {
       const SlidePoint& p = points[rows[a]];
       const auto na = slide.last_normal(rows[a]);
       const auto& q = slide_faces_[p.side][p.face];
-      const double phi[4] = {0.25 * (1 - p.xi) * (1 - p.eta), 0.25 * (1 + p.xi) * (1 - p.eta),
-                             0.25 * (1 + p.xi) * (1 + p.eta), 0.25 * (1 - p.xi) * (1 + p.eta)};
+      double phi[4];
+      face_weights(p.xi, p.eta, phi);
       for (int j = 0; j < 4; ++j)
         for (int d = 0; d < 3; ++d) r[3 * q[j] + d] += phi[j] * c[a] * na[d];
     }

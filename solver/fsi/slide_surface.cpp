@@ -16,14 +16,6 @@ namespace tamale {
 
 namespace {
 
-// Bilinear shape functions of a face with corners (−1,−1), (1,−1), (1,1), (−1,1) (hex8::kFaces order).
-inline void face_weights(double xi, double eta, double (&phi)[4]) noexcept {
-  phi[0] = 0.25 * (1 - xi) * (1 - eta);
-  phi[1] = 0.25 * (1 + xi) * (1 - eta);
-  phi[2] = 0.25 * (1 + xi) * (1 + eta);
-  phi[3] = 0.25 * (1 - xi) * (1 + eta);
-}
-
 // Weights exactly 0 or 1 at a corner, so that a slave on a master node couples to that node alone.
 inline double snap(double s) noexcept {
   if (std::fabs(s - 1.0) < 1e-10) return 1.0;

@@ -42,6 +42,15 @@ struct SlideSurfaceSpec {
   double tolerance = 1e-6;              ///< largest distance of a slave from its master surface at the start [m]
 };
 
+/// Bilinear shape functions of a master face with corners (−1,−1), (1,−1), (1,1), (−1,1) (hex8::kFaces order) at
+/// (xi, eta): the weights of a slave point's interpolation from, and its reaction onto, the face's nodes.
+inline void face_weights(double xi, double eta, double (&phi)[4]) noexcept {
+  phi[0] = 0.25 * (1 - xi) * (1 - eta);
+  phi[1] = 0.25 * (1 + xi) * (1 - eta);
+  phi[2] = 0.25 * (1 + xi) * (1 + eta);
+  phi[3] = 0.25 * (1 - xi) * (1 + eta);
+}
+
 /// Where a slave row sits: master face (index into its side's faces) and bilinear coordinates.
 struct SlidePoint {
   int side = 0;
