@@ -36,3 +36,27 @@ TEST(Coloring, DetectsAConflict) {
   EXPECT_TRUE(c.is_valid(two));
   EXPECT_EQ(c.num_colors(), 2);
 }
+
+// More than 64 elements around one node (a user's .vtu with a pole, e.g. collapsed hexahedra around an axis): the
+// greedy colouring kept one 64-bit mask per node and shifted 1 by 64 for the 65th colour (undefined behaviour,
+// reported by UBSan; on x86 it set bit 0, so the 66th element got colour 64 again and the colouring was invalid:
+// a data race in the threaded scatter).
+TEST(Coloring, MoreThanSixtyFourElementsAroundOneNode) {
+  HexMesh pole;
+  const int n = 70;
+  pole.x.assign(1 + 7 * n, 0.0);
+  pole.y.assign(1 + 7 * n, 0.0);
+  pole.z.assign(1 + 7 * n, 0.0);
+  for (int e = 0; e < n; ++e) {
+    pole.connectivity.push_back(0);  // every element shares node 0
+    for (int i = 0; i < 7; ++i) pole.connectivity.push_back(1 + 7 * e + i);
+  }
+  pole.block.assign(n, 0);
+  pole.block_names = {"blade"};
+  const Coloring c(pole, {});
+  EXPECT_EQ(c.num_colors(), n);
+  EXPECT_TRUE(c.is_valid(pole));
+  Index total = 0;
+  for (int k = 0; k < c.num_colors(); ++k) total += c.size(k);
+  EXPECT_EQ(total, n);
+}
