@@ -123,13 +123,17 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   const double omega1 = c.damped ? 2.0 * std::numbers::pi * c.damping_frequency_hz : 0.0;
   long check_every = 0, next_check = 0;
   r.omega1 = omega1;
-  // PeakAtRest: u^{n-1/2} of the medium (the step before the last) and the step sizes Δt^{n-1}, Δt^n.
+  // PeakAtRest: u^{n-1/2} of the medium (the step before the last) and the step sizes Δt^{n-1}, Δt^n, for the step
+  // back at a stop (none when damped: it never stops).
+  const bool steps_back = at_rest && omega1 == 0;
   const Index nn = s.nodes().size();
   std::vector<double> u_before, delta;
   double dt_before = 0;
-  if (at_rest) {
+  if (steps_back) {
     u_before.assign(3 * static_cast<std::size_t>(nn), 0.0);
     delta.assign(3 * static_cast<std::size_t>(nn), 0.0);
+  }
+  if (at_rest) {
     // A medium released from rest after steps of its own (the held blade took the air's): at rest at t = 0, not
     // half a held step before it.
     if (dt_prev > 0) rest_at_level(s, medium, dt_prev);
@@ -148,7 +152,7 @@ RelaxationResult relax_dynamically(LagrangeSolver& s, const TimeStepController& 
   };
   while (t < c.max_time_s) {
     const double dt = tc.next(s.stable_dt(), dt_prev, t, c.max_time_s);
-    if (at_rest) {  // u^{n+1/2} before the step is u^{n-1/2} after it
+    if (steps_back) {  // u^{n+1/2} before the step is u^{n-1/2} after it
       const NodeFields& n = s.nodes();
       for (Index i = 0; i < nn; ++i)
         if (of[i] == id) {
