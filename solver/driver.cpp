@@ -9,13 +9,16 @@
 #include <iomanip>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 #include "solver/core/error.hpp"
 #include "solver/core/log.hpp"
+#include "solver/io/restart.hpp"
 #include "solver/io/run_writer.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/generators.hpp"
 #include "solver/time/dynamic_relaxation.hpp"
+#include "solver/time/every.hpp"
 #include "solver/time/impulse.hpp"
 #include "solver/time/time_step.hpp"
 #include "tamale_version.hpp"
@@ -121,6 +124,11 @@ BladeStudy::BladeStudy(StudyConfig config, HexMesh mesh, RunProvenance provenanc
   solver_ = std::make_unique<LagrangeSolver>(mesh_, make_solid_blocks(mesh_, config_.structure), config_.rotor.omega());
   for (Index n : mesh_.node_set("hub")) solver_->nodes().fixed[n] = 7;  // clamped hub (p. 6)
   set_impulse_shape(mesh_, config_.impulse, probes_, solver_->nodes());
+  if (!config_.restart_file.empty()) {
+    fs::path file = config_.restart_file;
+    if (file.is_relative()) file = fs::path(provenance_.case_file).parent_path() / file;
+    load_restart(file);
+  }
 }
 
 namespace {
@@ -174,11 +182,24 @@ class BladeFields {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json relax_record(const RelaxationResult& res, const RelaxConfig& c) {
+  return {{"converged", res.converged},     {"stops", res.stops},
+          {"steps", res.steps},             {"time_s", res.time_s},
+          {"final_peak_ratio", res.final_peak_ratio}, {"tolerance", c.tolerance},
+          {"residual", res.residual},     {"residual_tolerance", c.residual_tolerance}};
+}
+
+}  // namespace
+
 RunSummary BladeStudy::run(const fs::path& out) {
   fs::create_directories(out);
   Progress progress(quiet_, config_.output.progress_interval_s);
   RunSummary summary;
-  summary.dt_min = INFINITY;
+  LoopState& L = loop_;
+  const bool restarted = !restart_from_.empty();
+  if (!restarted) L.dt_min = INFINITY;
   LagrangeSolver& s = *solver_;
   const TimeStepController tc{config_.time.cfl, config_.time.dt_max_s, config_.time.growth};
   RunWriter run(out, run_record_header(provenance_, mesh_));
@@ -188,9 +209,12 @@ RunSummary BladeStudy::run(const fs::path& out) {
   nlohmann::json& run_json = run.record();
   run_json["mesh"]["colors"] = s.blocks().empty() ? 0 : s.blocks().front().coloring.num_colors();
   run_json["tip_normal"] = probes_.normal;
+  if (restarted)
+    run_json["restart"] = {{"from_file", restart_from_.string()}, {"from_t_s", L.t}, {"from_step", L.step},
+                           {"from_case_sha256", restart_from_sha_}};
   auto outcome = [&](const std::string& status, const std::string& error) {
     run_json["relax"] = relax_json;
-    return RunOutcome{status, error, progress.elapsed(), summary.dt_min, summary.dt_max, summary.steps};
+    return RunOutcome{status, error, progress.elapsed(), L.dt_min, L.dt_max, L.step};
   };
   auto fail = [&](const std::string& phase, long step, double t) {
     fields.write(run, "last_good", t, false);
@@ -199,11 +223,18 @@ RunSummary BladeStudy::run(const fs::path& out) {
         << " inverted or non-finite (last good state in " << (out / RunWriter::field_file("last_good")).string() << ")";
     run.fail(msg.str(), outcome("failed", msg.str()));
   };
+  auto tip_record = [&](const RelaxReport& r) {
+    run_json["steady_tip_normal_displacement_m"] = {
+        {"leading_edge", r.tip_normal_m[0]}, {"midchord", r.tip_normal_m[1]}, {"trailing_edge", r.tip_normal_m[2]}};
+  };
 
   // Dynamic relaxation (p. 6): the blade released under centripetal load, "numerically stopped" (velocities zeroed)
-  // at every kinetic-energy peak until the peaks die away.
-  RelaxReport& rr = summary.relax;
-  if (config_.rotor.rpm > 0 && config_.relax.enabled) {
+  // at every kinetic-energy peak until the peaks die away. A continued run has its state (and its report) already.
+  RelaxReport& rr = relax_;
+  if (restarted) {
+    if (rr.ran) relax_json = relax_record(rr.result, config_.relax);
+    tip_record(rr);
+  } else if (config_.rotor.rpm > 0 && config_.relax.enabled) {
     rr.ran = true;
     RunRecordFile relax_csv(out / "relax.csv");
     std::ostream& rcsv = relax_csv.rows();
@@ -225,12 +256,8 @@ RunSummary BladeStudy::run(const fs::path& out) {
     rr.tip_normal_m[0] = probes_.normal_displacement(s.nodes(), probes_.le);
     rr.tip_normal_m[1] = probes_.normal_displacement(s.nodes(), probes_.mid);
     rr.tip_normal_m[2] = probes_.normal_displacement(s.nodes(), probes_.te);
-    relax_json = {{"converged", res.converged},     {"stops", res.stops},
-                  {"steps", res.steps},             {"time_s", res.time_s},
-                  {"final_peak_ratio", res.final_peak_ratio}, {"tolerance", config_.relax.tolerance},
-                  {"residual", res.residual},     {"residual_tolerance", config_.relax.residual_tolerance}};
-    run_json["steady_tip_normal_displacement_m"] = {
-        {"leading_edge", rr.tip_normal_m[0]}, {"midchord", rr.tip_normal_m[1]}, {"trailing_edge", rr.tip_normal_m[2]}};
+    relax_json = relax_record(res, config_.relax);
+    tip_record(rr);
     std::ostringstream m;
     m << "relaxation: " << (res.converged ? "converged" : "NOT converged") << " after " << res.stops << " stops, "
       << res.steps << " steps, " << res.time_s * 1e3 << " ms; peak ratio " << res.final_peak_ratio << ", residual "
@@ -241,19 +268,28 @@ RunSummary BladeStudy::run(const fs::path& out) {
       run.write_record(outcome("failed", m.str()));
       throw SimulationError(m.str() + " (raise relax.max_time_s or relax.tolerance)");
     }
+    // The relaxed state at t = 0: another impulse study of this blade starts from it (--restart DIR/relaxed.bin).
+    save_restart(out / "relaxed.bin", {});
   } else {
-    run_json["steady_tip_normal_displacement_m"] = {{"leading_edge", 0.0}, {"midchord", 0.0}, {"trailing_edge", 0.0}};
+    tip_record(rr);
   }
+  summary.relax = rr;
 
   // Impulse phase.
   std::ostream& hist = run.open_history("history.csv");
   hist << "# tamale history v1\n# case: " << provenance_.case_file << "\n# case_sha256: " << provenance_.case_sha256
        << "\n# medium: vacuum\n";
+  if (restarted)
+    hist << "# restart: " << restart_from_.string() << " at t = " << csv_number(L.t) << " s, step " << L.step
+         << " (the rows up to it are that run's record)\n";
   write_blade_history_metadata(hist, config_);
   hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"
           "work_hourglass,work_external,work_body,energy_balance\n";
-  const double ke0 = s.kinetic_energy();
-  double e_int = 0, w_hg = 0, w_ext = 0, w_body = 0, ke = ke0;
+  // The rows of a continued run's history: the record before its restart time (from restart.bin), then its own;
+  // every restart.bin carries the rows so far.
+  run.history_file().mark_rows();
+  hist << std::string_view(history_rows_.data(), history_rows_.size());
+  std::ostringstream row;
   auto sample = [&](double ts, double t_now, long step, double dt) {
     // Positions at ts inside the step just taken: x(ts) = x^{n+1} − (t^{n+1} − ts) u^{n+1/2} (exact for eq. 18).
     const NodeFields& n = s.nodes();
@@ -264,63 +300,131 @@ RunSummary BladeStudy::run(const fs::path& out) {
              (n.cur.z[i] - back * n.cur.vz[i] - n.z0[i]) * probes_.normal[2];
     };
     const double strain = s.strain_energy();
-    hist << csv_number(ts) << ',' << step << ',' << csv_number(dt) << ',' << csv_number(disp(probes_.le)) << ','
-         << csv_number(disp(probes_.mid)) << ',' << csv_number(disp(probes_.te)) << ',' << csv_number(ke) << ','
-         << csv_number(e_int) << ',' << csv_number(strain) << ',' << csv_number(w_hg) << ',' << csv_number(w_ext) << ','
-         << csv_number(w_body) << ',' << csv_number(ke - ke0 + e_int + w_hg - w_ext - w_body) << '\n';
+    row.str("");
+    row << csv_number(ts) << ',' << step << ',' << csv_number(dt) << ',' << csv_number(disp(probes_.le)) << ','
+        << csv_number(disp(probes_.mid)) << ',' << csv_number(disp(probes_.te)) << ',' << csv_number(L.ke) << ','
+        << csv_number(L.e_int) << ',' << csv_number(strain) << ',' << csv_number(L.w_hg) << ',' << csv_number(L.w_ext)
+        << ',' << csv_number(L.w_body) << ',' << csv_number(L.ke - L.ke0 + L.e_int + L.w_hg - L.w_ext - L.w_body)
+        << '\n';
+    hist << row.str();
+  };
+  auto step_name = [](long step) {
+    std::ostringstream name;
+    name << "step_" << std::setw(6) << std::setfill('0') << step;
+    return name.str();
   };
   const double t_end = config_.time.end_s, dt_hist = config_.output.history_interval_s;
   const double dt_fields = config_.output.fields_interval_s;
-  double t = 0, dt_prev = 0;
-  long step = 0, next_sample = 1, next_field = 1, last_field_step = 0;
-  sample(0.0, 0.0, 0, 0.0);
-  fields.write(run, "step_000000", 0.0);
-  progress.start_phase(0.0);
-  while (t < t_end) {
-    const double dt = tc.next(s.stable_dt(), dt_prev, t, t_end);
-    const double load = impulse_weight(t, dt_prev, dt, config_.impulse.duration_s);
-    if (!s.advance(TimeStepController::half_step(dt, dt_prev), dt, load)) fail("impulse phase", step, t);
+  // Checkpoints (issue 15): restart.bin every output.restart_interval_s, the step landing on each as on the end time
+  // (the controller's two-equal-steps rule), so a run stopped at t1 and continued is the run that passed t1.
+  Every checkpoints(config_.output.restart_interval_s, L.t);
+  if (L.step == 0) {  // from the start, or from relaxed.bin (t = 0): the first row and the energy reference
+    L.ke0 = L.ke = s.kinetic_energy();
+    sample(0.0, 0.0, 0, 0.0);
+  }
+  fields.write(run, step_name(L.step), L.t);
+  const long first_step = L.step;
+  progress.start_phase(L.t);
+  while (L.t < t_end) {
+    const double target = checkpoints.interval > 0 ? std::min(t_end, checkpoints.time()) : t_end;
+    const double dt = tc.next(s.stable_dt(), L.dt_prev, L.t, target);
+    const double load = impulse_weight(L.t, L.dt_prev, dt, config_.impulse.duration_s);
+    if (!s.advance(TimeStepController::half_step(dt, L.dt_prev), dt, load)) fail("impulse phase", L.step, L.t);
     const StepWork& w = s.last_work();
-    ke = w.kinetic;
-    e_int -= w.stress;
-    w_hg -= w.hourglass;
-    w_ext += w.external;
-    w_body += w.body;
-    const double t_new = t + dt;
-    ++step;
-    summary.dt_min = std::min(summary.dt_min, dt);
-    summary.dt_max = std::max(summary.dt_max, dt);
+    L.ke = w.kinetic;
+    L.e_int -= w.stress;
+    L.w_hg -= w.hourglass;
+    L.w_ext += w.external;
+    L.w_body += w.body;
+    const double t_new = L.t + dt;
+    ++L.step;
+    L.dt_min = std::min(L.dt_min, dt);
+    L.dt_max = std::max(L.dt_max, dt);
     const double eps = 1e-9 * dt;
-    while (next_sample * dt_hist <= t_new + eps) {
-      sample(std::min(next_sample * dt_hist, t_new), t_new, step, dt);
-      ++next_sample;
+    while (L.next_sample * dt_hist <= t_new + eps) {
+      sample(std::min(L.next_sample * dt_hist, t_new), t_new, L.step, dt);
+      ++L.next_sample;
     }
-    if (dt_fields > 0 && next_field * dt_fields <= t_new + eps) {
-      std::ostringstream name;
-      name << "step_" << std::setw(6) << std::setfill('0') << step;
-      fields.write(run, name.str(), t_new);
-      last_field_step = step;
-      while (next_field * dt_fields <= t_new + eps) ++next_field;
+    if (dt_fields > 0 && L.next_field * dt_fields <= t_new + eps) {
+      fields.write(run, step_name(L.step), t_new);
+      L.last_field_step = L.step;
+      while (L.next_field * dt_fields <= t_new + eps) ++L.next_field;
     }
-    t = t_new;
-    dt_prev = dt;
-    progress.report("impulse", t, t_end, step, dt);
+    L.t = t_new;
+    L.dt_prev = dt;
+    progress.report("impulse", L.t, t_end, L.step, dt);
+    if (checkpoints.due(L.t)) {
+      checkpoints.skip_to(L.t);
+      if (L.t < t_end) save_restart(out / "restart.bin", run.history_file().rows_since_mark());
+    }
   }
-  progress.report("impulse", t, t_end, step, dt_prev, true);
+  progress.report("impulse", L.t, t_end, L.step, L.dt_prev, true);
+  const std::vector<char> rows = run.history_file().rows_since_mark();
   run.history_file().commit();
-  if (last_field_step != step) {
-    std::ostringstream name;
-    name << "step_" << std::setw(6) << std::setfill('0') << step;
-    fields.write(run, name.str(), t);
-  }
+  if (L.last_field_step != L.step && L.step != first_step) fields.write(run, step_name(L.step), L.t);
   run.write_field_index();
-  summary.steps = step;
+  save_restart(out / "restart.bin", rows);  // the end state: a longer record continues from it
+  summary.steps = L.step;
+  summary.dt_min = L.dt_min;
+  summary.dt_max = L.dt_max;
   summary.wall_s = progress.elapsed();
-  run_json["energy"] = {{"kinetic_final", ke}, {"internal_final", e_int}, {"hourglass_work", w_hg},
-                        {"external_work", w_ext}, {"body_work", w_body}, {"balance", ke - ke0 + e_int + w_hg - w_ext - w_body}};
-  run_json["ns_per_element_step"] = step > 0 ? 1e9 * summary.wall_s / (static_cast<double>(step) * mesh_.num_elements()) : 0.0;
+  const long taken = L.step - first_step;
+  run_json["t_end_s"] = L.t;
+  run_json["energy"] = {{"kinetic_final", L.ke},     {"internal_final", L.e_int}, {"hourglass_work", L.w_hg},
+                        {"external_work", L.w_ext}, {"body_work", L.w_body},
+                        {"balance", L.ke - L.ke0 + L.e_int + L.w_hg - L.w_ext - L.w_body}};
+  run_json["ns_per_element_step"] =
+      taken > 0 ? 1e9 * summary.wall_s / (static_cast<double>(taken) * mesh_.num_elements()) : 0.0;
   run.write_record(outcome("ok", ""));
   return summary;
+}
+
+// restart.bin / relaxed.bin: the loop state, the relaxation's report, then the solver's (docs/run-directory.md).
+// The report is written field by field (a struct's padding bytes would make two equal states differ on disk).
+void BladeStudy::save_restart(const fs::path& file, const std::vector<char>& history_rows) const {
+  std::ostringstream payload(std::ios::binary);
+  state_io::put(payload, "blade.loop", loop_);
+  const RelaxationResult& r = relax_.result;
+  const std::vector<double> relax{relax_.ran ? 1.0 : 0.0, r.converged ? 1.0 : 0.0, static_cast<double>(r.stops),
+                                  static_cast<double>(r.steps), r.time_s, r.final_peak_ratio, r.residual,
+                                  relax_.tip_normal_m[0], relax_.tip_normal_m[1], relax_.tip_normal_m[2]};
+  state_io::put(payload, "blade.relax", relax);
+  state_io::put(payload, "blade.history", history_rows);
+  solver_->save_state(payload);
+  write_restart_file(file, {mesh_.num_nodes(), mesh_.num_elements(), provenance_.case_sha256, loop_.t, loop_.step},
+                     payload.str());
+}
+
+void BladeStudy::load_restart(const fs::path& file) {
+  std::string payload;
+  const RestartHeader h = read_restart_file(file, mesh_.num_nodes(), mesh_.num_elements(), payload);
+  std::istringstream in(payload, std::ios::binary);
+  std::vector<double> relax(10);
+  try {
+    state_io::get(in, "blade.loop", loop_);
+    state_io::get(in, "blade.relax", relax);
+    state_io::get(in, "blade.history", history_rows_, true);
+    solver_->load_state(in);
+  } catch (const InputError& e) {
+    throw InputError(file.string() + ": " + e.what() + " (a restart file of a blade run is needed; flow runs " +
+                     "continue only as flow cases)");
+  }
+  relax_.ran = relax[0] != 0;
+  relax_.result.converged = relax[1] != 0;
+  relax_.result.stops = static_cast<int>(relax[2]);
+  relax_.result.steps = static_cast<long>(relax[3]);
+  relax_.result.time_s = relax[4];
+  relax_.result.final_peak_ratio = relax[5];
+  relax_.result.residual = relax[6];
+  std::copy(relax.begin() + 7, relax.end(), relax_.tip_normal_m);
+  // The impulse's load shape is the case's, not the state's: a torsion study continued from a bending run's
+  // relaxed.bin takes eqs. (20)-(21) of its own impulse.* keys.
+  set_impulse_shape(mesh_, config_.impulse, probes_, solver_->nodes());
+  if (!(config_.time.end_s > loop_.t))
+    throw InputError(file.string() + ": the restart state is at t = " + csv_number(loop_.t) + " s; time.end_s = " +
+                     csv_number(config_.time.end_s) + " s must be later");
+  restart_from_ = file;
+  restart_from_sha_ = h.case_sha256;
 }
 
 }  // namespace tamale

@@ -11,6 +11,7 @@
 #include <iomanip>
 #include <numbers>
 #include <sstream>
+#include <string_view>
 
 #include <Eigen/Dense>
 
@@ -22,6 +23,7 @@
 #include "solver/io/flow_outputs.hpp"
 #include "solver/io/line_probe.hpp"
 #include "solver/io/restart.hpp"
+#include "solver/time/every.hpp"
 #include "solver/io/vtu_io.hpp"
 #include "solver/mesh/fluid_generators.hpp"
 #include "solver/mesh/generators.hpp"
@@ -264,36 +266,19 @@ FlowStudy::FlowStudy(StudyConfig study, FlowConfig flow, RunProvenance provenanc
     if (speed > 0 && length > 0) residual_rate_ = speed / length;
   }
   rho_before_.assign(mesh_.num_elements(), 0.0);
-  if (!flow_.restart_file.empty()) {
-    fs::path file = flow_.restart_file;
+  if (!study_.restart_file.empty()) {
+    fs::path file = study_.restart_file;
     if (file.is_relative()) file = fs::path(provenance_.case_file).parent_path() / file;
     load_restart(file);
   }
 }
-
-namespace {
-
-/// Events every `interval` seconds of simulated time (0: none). The k-th is due once t ≥ k·interval, a rule of the time
-/// alone, so a continued run picks the count up where the run that wrote restart.bin left it.
-struct Every {
-  Every(double interval_s, double t_now) : interval(interval_s) { skip_to(t_now); }
-  double time() const { return static_cast<double>(next) * interval; }  ///< of the next event [s]
-  bool due(double t) const { return interval > 0 && time() <= t * (1 + 1e-12); }
-  void skip_to(double t) {
-    while (due(t)) ++next;
-  }
-  double interval;
-  std::int64_t next = 1;
-};
-
-}  // namespace
 
 RunSummary FlowStudy::run(const fs::path& out) {
   Progress progress(quiet_, study_.output.progress_interval_s);
   if (coupled_ && pre_.done == 0 && (flow_.steady_time_s > 0 || flow_.relax_blade)) run_pre_phases(out, progress);
   RunOutputs o = open_outputs(out);
   if (pre_.done != 0) o.run.record().update(pre_phases_json());
-  const auto [converged, converged_at] = march(o, progress, "flow", study_.time.end_s, flow_.restart_interval_s);
+  const auto [converged, converged_at] = march(o, progress, "flow", study_.time.end_s, study_.output.restart_interval_s);
   return finish_outputs(o, progress, converged, converged_at);
 }
 
@@ -372,7 +357,7 @@ std::pair<bool, double> FlowStudy::march(RunOutputs& o, Progress& progress, cons
     progress.report(label, L.t, t_end, L.step, dt);
     if (checkpoints.due(L.t)) {
       checkpoints.skip_to(L.t);
-      if (L.t < t_end && !converged) save_restart(o.run.dir() / "restart.bin");
+      if (L.t < t_end && !converged) save_restart(o.run.dir() / "restart.bin", o.run.history_file().rows_since_mark());
     }
     if (converged) break;
   }
@@ -524,7 +509,7 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
   window_.clear();
   energy_ = CoupledEnergy{};
   energy_.initial = coupled_total_energy();
-  save_restart(out / "relaxed.bin");
+  save_restart(out / "relaxed.bin", {});  // t = 0: the impulse's record starts with the run that continues it
 }
 
 double FlowStudy::blade_out_of_balance() const {
@@ -647,7 +632,7 @@ FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::st
        << "\n# energy_total = internal + kinetic at t^{n+1/2} (compatible update)\n";
   if (restarted)
     hist << "# restart: " << restart_from_.string() << " at t = " << num(loop_.t) << " s, step " << loop_.step
-         << " (rows continue after it)\n";
+         << (history_rows_.empty() ? " (rows continue after it)\n" : " (the rows up to it are that run's record)\n");
   hist << "# residual: RMS over air elements of (rho^{n+1} - rho^n)/(rho^{n+1} dt) per flow-through rate "
        << num(residual_rate_) << " 1/s\n";
   if (coupled_ && flow_.mesh_kind == "passage") {  // the blade's metadata, as a vacuum history has it (tamale-post)
@@ -669,6 +654,10 @@ FlowStudy::RunOutputs FlowStudy::open_outputs(const fs::path& out, const std::st
             "work_open_boundaries,energy_advected_in";
   }
   hist << "\n";
+  // The rows of a continued run: the record before its restart time (from restart.bin), then its own; every
+  // restart.bin carries the rows so far.
+  o.run.history_file().mark_rows();
+  if (history_name == "history.csv") hist << std::string_view(history_rows_.data(), history_rows_.size());
   // Line probes: every requested time (the end time when none) lands on a step boundary via the step controller.
   for (std::size_t i = 0; i < flow_.lines.size(); ++i) {
     if (flow_.lines[i].times.empty()) o.probe_times.emplace_back(study_.time.end_s, static_cast<int>(i));
@@ -820,6 +809,7 @@ void FlowStudy::fail_step(RunOutputs& o, const Progress& progress, const std::st
 RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bool converged,
                                      double converged_at) const {
   const LoopState& L = loop_;
+  const std::vector<char> rows = o.run.history_file().rows_since_mark();
   o.run.history_file().commit();
   // A run stopped early by the steadiness criterion never reaches time.end_s: the lines without `times` (scheduled at
   // the end) take their snapshot of the final, converged state instead; explicit later times are not sampled.
@@ -832,7 +822,7 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
   write_text_file(dir / "line.csv", o.lines.str());
   write_fields(o, "final");
   o.run.write_field_index();
-  save_restart(dir / "restart.bin");
+  save_restart(dir / "restart.bin", rows);
   if (flow_.mesh_kind == "passage")
     write_text_file(dir / "surface_pressure.csv", surface_pressure_csv(blade_surface_pressure(*solver_), L.t));
   RunSummary& summary = o.summary;
@@ -909,7 +899,7 @@ nlohmann::json FlowStudy::consistency_json() const {
 }
 
 // restart.bin: the loop state and the steadiness window, then the solver's state (docs/run-directory.md).
-void FlowStudy::save_restart(const fs::path& file) const {
+void FlowStudy::save_restart(const fs::path& file, const std::vector<char>& history_rows) const {
   std::ostringstream payload(std::ios::binary);
   state_io::put(payload, "flow.t", loop_.t);
   state_io::put(payload, "flow.dt_prev", loop_.dt_prev);
@@ -922,6 +912,9 @@ void FlowStudy::save_restart(const fs::path& file) const {
     state_io::put(payload, "coupled.pre_impulse", pre_);
   }
   solver_->save_state(payload);
+  // history.csv's rows so far (issue 15): a continued run's record is whole. Last, so that a file written before
+  // it was carried (same format version) still loads: its continued run then holds the rows after its time only.
+  state_io::put(payload, "flow.history", history_rows);
   write_restart_file(file, {mesh_.num_nodes(), mesh_.num_elements(), provenance_.case_sha256, loop_.t, loop_.step},
                      payload.str());
 }
@@ -942,6 +935,7 @@ void FlowStudy::load_restart(const fs::path& file) {
       state_io::get(in, "coupled.pre_impulse", pre_);
     }
     solver_->load_state(in);
+    if (in.peek() != std::char_traits<char>::eof()) state_io::get(in, "flow.history", history_rows_, true);
   } catch (const InputError& e) {
     throw InputError(file.string() + ": " + e.what());
   }

@@ -141,6 +141,7 @@ class FlowStudy {
   std::vector<SteadySample> window_;
   std::filesystem::path restart_from_;  ///< the file this run continued from (empty: from the initial state)
   std::string restart_from_sha_;        ///< case SHA-256 of the run that wrote it
+  std::vector<char> history_rows_;      ///< the rows of the record this run continues (from restart.bin)
   double residual_rate_ = 1.0;          ///< flow-through rate (|u|₀ + c₀)/L normalising the residual [1/s]
   std::vector<double> rho_before_;      ///< element densities before a sampled step [kg/m³]
   /// Creates `out` and writes what is known before the first step: run.json's header, mesh.vtu, the history's header
@@ -176,7 +177,7 @@ class FlowStudy {
   nlohmann::json time_average_json(const RunOutputs& o) const;
   /// run.json's consistency block: the exit pressure the loop reached and the inflow state it matched.
   nlohmann::json consistency_json() const;
-  void save_restart(const std::filesystem::path& file) const;
+  void save_restart(const std::filesystem::path& file, const std::vector<char>& history_rows) const;
   void load_restart(const std::filesystem::path& file);
   void apply_inflow_perturbation(double t);
   ConsistencyState inflow_state() const;

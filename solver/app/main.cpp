@@ -167,8 +167,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("-t,--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")->check(CLI::PositiveNumber);
   run_cmd->add_flag("-q,--quiet", quiet, "no progress lines on stderr");
   run_cmd->add_option("--restart", restart,
-                      "flow: continue from this restart.bin (same as --set restart.file=PATH; the path is taken "
-                      "relative to the working directory)");
+                      "continue from this restart.bin (a checkpoint or the end of a run) or relaxed.bin (the relaxed "
+                      "state at t = 0, another impulse from it) of a run of the same mesh (same as --set "
+                      "restart.file=PATH; the path is taken relative to the working directory)");
 
   app.add_subcommand("keys", "Print every case-file key with its type, default, range, unit and meaning (Markdown)");
 

@@ -117,6 +117,14 @@ StudyConfig read_config(CaseReader& r) {
   o.history_interval_s = r.number("output.history_interval_s", 2e-6, 1e-12, 1, "s", "sample interval of history.csv");
   o.fields_interval_s = r.number("output.fields_interval_s", 0.0, 0, inf, "s", "interval of VTK field dumps (0: first and last only)");
   o.progress_interval_s = r.number("output.progress_interval_s", 2.0, 0, inf, "s", "wall-clock interval of progress lines on stderr");
+  // restart (issue 6: flow runs; issue 15: blade runs; docs/run-directory.md)
+  c.restart_file = r.string("restart.file", std::string(),
+                            "continue from this restart.bin (or relaxed.bin) of an earlier run of the same mesh "
+                            "(relative: to the case file's folder; CLI: tamale run CASE --restart PATH); time runs on "
+                            "from its time to time.end_s");
+  o.restart_interval_s = r.number("output.restart_interval_s", 0.0, 0, inf, "s",
+                                  "also write DIR/restart.bin every this long of simulated time, the time step "
+                                  "landing on each (0: at the end only)");
 
   ModalConfig& md = c.modal;  // tamale modal (issue 13)
   md.count = static_cast<int>(r.integer("modal.count", md.count, 1, 200, "tamale modal: lowest natural frequencies and mode shapes per speed"));

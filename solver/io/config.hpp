@@ -78,6 +78,9 @@ struct OutputConfig {
   double history_interval_s = 2e-6;
   double fields_interval_s = 0;  ///< 0: fields at the start and end only
   double progress_interval_s = 2.0;  ///< wall-clock seconds between progress lines
+  /// output.restart_interval_s: also write DIR/restart.bin every this long of simulated time, the time step landing
+  /// on each (0: at the end only); blade and flow studies alike (issue 15)
+  double restart_interval_s = 0;
 };
 
 /// tamale modal (issue 13): the modal analysis about the steady rotating state.
@@ -99,6 +102,9 @@ struct StudyConfig {
   TimeConfig time;
   OutputConfig output;
   ModalConfig modal;
+  /// restart.file: continue from this restart.bin (or relaxed.bin) of an earlier run of the same mesh (relative: to
+  /// the case file's folder; empty: from the initial state)
+  std::string restart_file;
 };
 
 /// Reads and validates the study keys. The caller reads any further sections, then calls reader.finish(), which

@@ -198,13 +198,7 @@ FlowConfig read_flow_config(CaseReader& r, const StudyConfig& study) {
     l.times = r.numbers(k + "times", std::vector<double>{}, 0, "s", "sample times (empty: the end time)");
     c.lines.push_back(l);
   }
-  // restart and steadiness (issue 6; docs/run-directory.md)
-  c.restart_file = r.string("restart.file", std::string(),
-                            "continue from this restart.bin of an earlier run of the same mesh (relative: to the case "
-                            "file's folder; CLI: tamale run CASE --restart PATH); time runs on from its time to time.end_s");
-  c.restart_interval_s = r.number("output.restart_interval_s", 0.0, 0, inf, "s",
-                                  "flow: also write DIR/restart.bin every this long, the time step landing on each "
-                                  "(0: at the end only)");
+  // steadiness (issue 6; docs/run-directory.md)
   c.cfl_ramp_s = r.number("time.cfl_ramp_s", 0.0, 0, inf, "s",
                           "flow: the CFL factor rises linearly from time.cfl_start to time.cfl over this long (0: no ramp)");
   c.cfl_start = r.number("time.cfl_start", 0.5, 1e-6, 10, "", "flow: the CFL factor at t = 0 when time.cfl_ramp_s > 0");

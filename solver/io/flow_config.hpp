@@ -83,9 +83,7 @@ struct FlowConfig {
   bool consistency = false;
   double consistency_time_s = 2e-4;
   std::vector<LineProbeConfig> lines;
-  // restart and steadiness (issue 6)
-  std::string restart_file;        ///< restart.file: continue from this restart.bin (relative: to the case file's folder)
-  double restart_interval_s = 0;   ///< output.restart_interval_s: also write restart.bin every this long (0: at the end only)
+  // steadiness (issue 6); restart.file and output.restart_interval_s are the study's (config.hpp)
   double steady_tolerance = 0;     ///< time.steady_tolerance: stop when steady to this (0: run to time.end_s)
   /// time.cfl_start, time.cfl_ramp_s: the CFL factor rises linearly from cfl_start to time.cfl over the first
   /// cfl_ramp_s of the run (0: no ramp), for an impulsive start (a supersonic relative inflow meeting the blade).

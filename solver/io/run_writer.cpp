@@ -1,5 +1,7 @@
 #include "solver/io/run_writer.hpp"
 
+#include <fstream>
+
 #include "solver/core/error.hpp"
 #include "solver/io/atomic_file.hpp"
 
@@ -21,6 +23,22 @@ void RunRecordFile::keep_as_failed() {
   if (out_.is_open()) out_.close();
   const fs::path tmp = temp_path(path_);
   if (!path_.empty() && fs::exists(tmp)) fs::rename(tmp, path_.parent_path() / (path_.stem().string() + ".failed.csv"));
+}
+
+void RunRecordFile::mark_rows() { mark_ = out_.tellp(); }
+
+std::vector<char> RunRecordFile::rows_since_mark() {
+  std::vector<char> rows;
+  if (!out_.is_open() || mark_ < 0) return rows;
+  out_.flush();
+  const std::streamoff end = out_.tellp();
+  const fs::path tmp = temp_path(path_);
+  std::ifstream in(tmp, std::ios::binary);
+  if (!out_ || end < mark_ || !in.seekg(mark_)) throw OutputError(tmp.string() + ": cannot read the record back");
+  rows.resize(static_cast<std::size_t>(end - mark_));
+  if (!in.read(rows.data(), static_cast<std::streamsize>(rows.size())))
+    throw OutputError(tmp.string() + ": cannot read the record back");
+  return rows;
 }
 
 void write_blade_history_metadata(std::ostream& out, const StudyConfig& study) {

@@ -33,10 +33,16 @@ class RunRecordFile {
   void commit();
   /// Closes the stream and renames PATH.tmp (if it exists) onto STEM.failed.csv: a failed record never looks whole.
   void keep_as_failed();
+  /// Marks where the rows begin (after the metadata and the header line).
+  void mark_rows();
+  /// The rows written since mark_rows(), flushed and read back from PATH.tmp: what restart.bin carries so that a
+  /// continued run's record is whole. Throws OutputError if they cannot be read back.
+  std::vector<char> rows_since_mark();
 
  private:
   std::filesystem::path path_;
   std::ofstream out_;
+  std::streamoff mark_ = -1;
 };
 
 /// The `#` metadata lines of a blade history that tamale-post reads (rpm, impulse, hourglass, sample interval), after

@@ -445,9 +445,9 @@ int main(int argc, char** argv) {
         }
         std::string payload;
         read_restart_file(restart_file, tiny_nodes, tiny_elements, payload);
-        FlowConfig f = tiny_flow;
-        f.restart_file = restart_file.string();
-        FlowStudy study(tiny_study, f, {restart.case_file.string(), "", {}, {}}, true);
+        StudyConfig sc = tiny_study;
+        sc.restart_file = restart_file.string();
+        FlowStudy study(sc, tiny_flow, {restart.case_file.string(), "", {}, {}}, true);
       }
       ++st.accepted;
     } catch (const InputError& e) {

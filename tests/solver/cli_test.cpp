@@ -1,5 +1,5 @@
-// The tamale CLI end to end: help, exit codes, the run directory, bit-identical results for 1 and 2 threads, and a
-// failed run that keeps its last good state.
+// The tamale CLI end to end: help, exit codes, the run directory, bit-identical results for 1 and 2 threads, a
+// failed run that keeps its last good state, and a blade run continued from its checkpoint or its relaxed state.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,8 +7,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -115,4 +118,100 @@ TEST(Cli, FailedRunStopsWithTheLastGoodStateAndNoWholeLookingHistory) {
   EXPECT_TRUE(fs::exists(d / "history.failed.csv"));
   EXPECT_FALSE(fs::exists(d / "history.csv"));
   EXPECT_EQ(nlohmann::json::parse(slurp(d / "run.json"))["status"], "failed");
+}
+
+namespace {
+
+// History rows (no # lines, no header) with t > t0.
+std::vector<std::string> rows_after(const fs::path& history, double t0) {
+  std::vector<std::string> rows;
+  std::istringstream in(slurp(history));
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    if (t0 < 0 || std::stod(line.substr(0, line.find(','))) > t0 * (1 + 1e-12)) rows.push_back(line);
+  }
+  return rows;
+}
+
+// A rotating blade with a short relaxation, so the relaxed state and its report are in the restart state too.
+const std::string kRotating = " -q --threads 1 --set rotor.rpm=20000 --set relax.tolerance=1e-2 --set relax.min_stops=2"
+                              " --set relax.residual_tolerance=0.5 --set output.history_interval_s=1e-6";
+
+}  // namespace
+
+// Issue 15: a blade run checkpoints (restart.bin every output.restart_interval_s, the step landing on each) and a run
+// continued from a checkpoint is bit-identical to the uninterrupted one: the history rows after the checkpoint, the
+// final restart.bin and the final field dump; run.json keeps the relaxation's report and says where it continued from.
+TEST(BladeRestart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
+  const fs::path a = scratch("restart_a"), b = scratch("restart_b"), c = scratch("restart_c");
+  const std::string run_a = "run " + kCase + kRotating + " --set impulse.mode=both --set output.restart_interval_s=1e-4";
+  ASSERT_EQ(run(run_a + " --set time.end_s=2e-4 -o " + a.string()), 0);
+  ASSERT_EQ(run(run_a + " --set time.end_s=1e-4 -o " + b.string()), 0);
+  ASSERT_TRUE(fs::exists(b / "restart.bin"));
+  std::string out;
+  ASSERT_EQ(run(run_a + " --set time.end_s=2e-4 --restart " + (b / "restart.bin").string() + " -o " + c.string(), &out), 0)
+      << out;
+  const auto ra = rows_after(a / "history.csv", 1e-4), rc = rows_after(c / "history.csv", 1e-4);
+  EXPECT_EQ(ra.size(), 100u);
+  EXPECT_TRUE(ra == rc);
+  // The continued run's record is whole: the rows before its restart time come from restart.bin, so its history is
+  // the uninterrupted run's but for the metadata line that says where it continued from.
+  EXPECT_EQ(rows_after(c / "history.csv", -1).size(), 201u);
+  EXPECT_TRUE(rows_after(c / "history.csv", -1) == rows_after(a / "history.csv", -1));
+  EXPECT_TRUE(slurp(a / "restart.bin") == slurp(c / "restart.bin"));
+  const auto ja = nlohmann::json::parse(slurp(a / "run.json")), jc = nlohmann::json::parse(slurp(c / "run.json"));
+  const std::string last = "fields/step_" + [&] {
+    std::ostringstream s;
+    s << std::setw(6) << std::setfill('0') << ja["steps"].get<long>();
+    return s.str();
+  }() + ".vtu";
+  EXPECT_FALSE(slurp(a / last).empty()) << last;
+  EXPECT_TRUE(slurp(a / last) == slurp(c / last)) << last;
+  EXPECT_EQ(jc["steps"], ja["steps"]);
+  EXPECT_EQ(jc["relax"], ja["relax"]);
+  EXPECT_EQ(jc["steady_tip_normal_displacement_m"], ja["steady_tip_normal_displacement_m"]);
+  EXPECT_EQ(jc["energy"], ja["energy"]);
+  EXPECT_EQ(jc["restart"]["from_t_s"], 1e-4);
+  EXPECT_EQ(jc["restart"]["from_file"], (b / "restart.bin").string());
+  EXPECT_FALSE(fs::exists(c / "relax.csv"));  // no second relaxation
+  EXPECT_NE(slurp(c / "history.csv").find("# restart: "), std::string::npos);
+  // The end state of b continues further with the restart: a later end time is needed.
+  EXPECT_EQ(run(run_a + " --set time.end_s=1e-4 --restart " + (b / "restart.bin").string() + " -o " + c.string(), &out), 2);
+  EXPECT_NE(out.find("must be later"), std::string::npos) << out;
+  // Another mesh's state is refused by name, before the run directory is touched.
+  EXPECT_EQ(run(run_a + " --set time.end_s=2e-4 --set mesh.span_elements=5 --restart " + (b / "restart.bin").string() +
+                    " -o " + c.string(), &out), 2);
+  EXPECT_NE(out.find((b / "restart.bin").string()), std::string::npos) << out;
+  EXPECT_NE(out.find("nodes"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(c / "history.csv"));
+}
+
+// relaxed.bin, the state at t = 0 after the relaxation, starts another impulse study of the same blade and speed
+// without relaxing again: a torsion run from a bending run's relaxed.bin is the torsion run that relaxed itself, row
+// for row (the impulse's load shape is the case's, eqs. 20-21, not the file's).
+TEST(BladeRestart, RelaxedStateStartsAnotherImpulse) {
+  const fs::path a = scratch("relaxed_a"), d = scratch("relaxed_d"), e = scratch("relaxed_e");
+  const std::string common = "run " + kCase + kRotating + " --set time.end_s=1e-4";
+  ASSERT_EQ(run(common + " --set impulse.mode=bending -o " + a.string()), 0);
+  ASSERT_TRUE(fs::exists(a / "relaxed.bin"));
+  std::string out;
+  ASSERT_EQ(run(common + " --set impulse.mode=torsion --restart " + (a / "relaxed.bin").string() + " -o " + d.string(), &out), 0)
+      << out;
+  ASSERT_EQ(run(common + " --set impulse.mode=torsion -o " + e.string()), 0);
+  const auto rd = rows_after(d / "history.csv", -1), re = rows_after(e / "history.csv", -1);
+  EXPECT_EQ(re.size(), 101u);  // t = 0 included
+  EXPECT_TRUE(rd == re);
+  EXPECT_NE(rows_after(a / "history.csv", -1), re);  // the bending impulse moved the blade otherwise
+  EXPECT_TRUE(slurp(d / "restart.bin") == slurp(e / "restart.bin"));
+  const auto jd = nlohmann::json::parse(slurp(d / "run.json")), je = nlohmann::json::parse(slurp(e / "run.json"));
+  EXPECT_EQ(jd["relax"], je["relax"]);
+  EXPECT_EQ(jd["restart"]["from_t_s"], 0.0);
+  EXPECT_FALSE(fs::exists(d / "relax.csv"));
+  EXPECT_FALSE(fs::exists(d / "relaxed.bin"));
 }

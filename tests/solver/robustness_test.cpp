@@ -379,7 +379,7 @@ namespace {
 
 // Every file under a final name in a run directory is whole: run.json parses, each .vtu reads as a mesh, restart.bin
 // passes its checksum, each .csv has rows of its header's width ending in a newline, fields.pvd is closed.
-void expect_whole_files(const fs::path& dir, const std::string& when) {
+void expect_whole_files(const fs::path& dir, const std::string& when, std::int64_t nodes, std::int64_t elements) {
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const fs::path p = e.path();
@@ -390,9 +390,9 @@ void expect_whole_files(const fs::path& dir, const std::string& when) {
       EXPECT_NO_THROW((void)nlohmann::json::parse(text)) << when << ": " << p;
     } else if (ext == ".vtu") {
       EXPECT_NO_THROW(tamale::read_vtu(p)) << when << ": " << p;
-    } else if (name == "restart.bin") {
+    } else if (name == "restart.bin" || name == "relaxed.bin") {
       std::string payload;
-      EXPECT_NO_THROW(tamale::read_restart_file(p, 201 * 2 * 2, 200, payload)) << when << ": " << p;
+      EXPECT_NO_THROW(tamale::read_restart_file(p, nodes, elements, payload)) << when << ": " << p;
     } else if (ext == ".csv") {
       ASSERT_FALSE(text.empty()) << when << ": " << p;
       EXPECT_EQ(text.back(), '\n') << when << ": " << p;
@@ -427,20 +427,32 @@ std::vector<std::string> rows_after(const fs::path& history, double t0) {
   return rows;
 }
 
-}  // namespace
+// The last file fields.pvd lists (the run's final state).
+std::string last_fields_file(const fs::path& run) {
+  const std::string pvd = slurp(run / "fields.pvd");
+  const std::size_t at = pvd.rfind("file=\"");
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + 6;
+  return pvd.substr(from, pvd.find('"', from) - from);
+}
 
-TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
-  const fs::path dir = scratch("kill");
-  const std::string sets = " -q --threads 1 --set fluid.mesh.nx=200 --set time.end_s=0.1 --set output.history_interval_s=0.002 "
-                           "--set output.restart_interval_s=0.01 --set output.fields_interval_s=0.02";
+// Kills 20 runs of `case_file` at random points of their life (fixed seed), each into the same reused directory;
+// checks that every file under a final name is whole and that run.json tells the truth, and continues up to three of
+// them from their last checkpoint, bit-identically to the uninterrupted run (history rows after the checkpoint, the
+// final restart.bin and the last field dump that fields.pvd lists).
+void kill_and_continue(const std::string& name, const std::string& case_file, const std::string& sets, double t_end) {
+  const fs::path dir = scratch(name);
   // The uninterrupted run.
   const fs::path ref = dir / "ref";
   const auto t0 = std::chrono::steady_clock::now();
   std::string out;
-  ASSERT_EQ(cli("run " + kSod + " -o " + ref.string() + sets, &out), 0) << out;
+  ASSERT_EQ(cli("run " + case_file + " -o " + ref.string() + sets, &out), 0) << out;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  expect_whole_files(ref, "finished run");
-  // 20 runs killed at random points (fixed seed) of their life, each into the same (reused) directory.
+  const tamale::HexMesh mesh = tamale::read_vtu(ref / "mesh.vtu");
+  const std::int64_t nodes = mesh.num_nodes(), elements = mesh.num_elements();
+  expect_whole_files(ref, "finished run", nodes, elements);
+  const std::string final_fields = last_fields_file(ref);
+  ASSERT_TRUE(fs::exists(ref / final_fields)) << final_fields;
   const fs::path run = dir / "run";
   std::mt19937 rng(15);
   std::uniform_real_distribution<double> when(0.02, 1.1 * wall);
@@ -448,8 +460,8 @@ TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
   std::string previous_record = nlohmann::json::parse(slurp(ref / "run.json")).dump();
   fs::copy(ref, run, fs::copy_options::recursive);  // the first kill finds a finished run there
   for (int k = 0; k < 20; ++k) {
-    const std::string cmd = "exec " + (bin_dir() / "tamale").string() + " run " + kSod + " -o " + run.string() + sets +
-                            " > /dev/null 2>&1";
+    const std::string cmd = "exec " + (bin_dir() / "tamale").string() + " run " + case_file + " -o " + run.string() +
+                            sets + " > /dev/null 2>&1";
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
@@ -461,9 +473,9 @@ TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    const std::string label = "kill " + std::to_string(k) + " at " + std::to_string(delay) + " s";
+    const std::string label = name + ": kill " + std::to_string(k) + " at " + std::to_string(delay) + " s";
     if (!fs::exists(run)) continue;  // killed before it made its directory
-    expect_whole_files(run, label);
+    expect_whole_files(run, label, nodes, elements);
     const bool was_killed = WIFSIGNALED(status);
     killed += was_killed;
     if (fs::exists(run / "run.json")) {
@@ -471,7 +483,7 @@ TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
       const std::string status_text = j["status"];
       if (j.value("pid", -1L) == static_cast<long>(pid) || !was_killed) {
         EXPECT_EQ(status_text, was_killed ? "running" : "ok") << label;  // a killed run never says ok
-      } else if (status_text == "ok" && j.contains("t_end_s") && j["t_end_s"].get<double>() >= 0.1 * (1 - 1e-9)) {
+      } else if (status_text == "ok" && j.contains("t_end_s") && j["t_end_s"].get<double>() >= t_end * (1 - 1e-9)) {
         // killed after its final record was written (a busy machine makes this race likely): the run did finish,
         // and its record says so truthfully
       } else {  // killed before it cleared the directory: the earlier run's record is still there, untouched
@@ -482,17 +494,38 @@ TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
     // Continue from the last checkpoint of a killed run: bit-identical to the uninterrupted run.
     if (was_killed && fs::exists(run / "restart.bin") && continued < 3) {
       std::string payload;
-      const tamale::RestartHeader h = tamale::read_restart_file(run / "restart.bin", 201 * 2 * 2, 200, payload);
-      if (h.time >= 0.1 * (1 - 1e-9)) continue;  // killed after its final state: nothing left to continue
+      const tamale::RestartHeader h = tamale::read_restart_file(run / "restart.bin", nodes, elements, payload);
+      if (h.time >= t_end * (1 - 1e-9)) continue;  // killed after its final state: nothing left to continue
       const fs::path cont = dir / ("cont" + std::to_string(continued++));
-      ASSERT_EQ(cli("run " + kSod + " -o " + cont.string() + sets + " --restart " + (run / "restart.bin").string(), &out), 0)
+      ASSERT_EQ(cli("run " + case_file + " -o " + cont.string() + sets + " --restart " + (run / "restart.bin").string(), &out), 0)
           << out;
       EXPECT_EQ(rows_after(cont / "history.csv", h.time), rows_after(ref / "history.csv", h.time)) << label;
       EXPECT_EQ(slurp(cont / "restart.bin"), slurp(ref / "restart.bin")) << label << ": final state differs";
-      EXPECT_EQ(slurp(cont / "fields" / "final.vtu"), slurp(ref / "fields" / "final.vtu")) << label;
+      EXPECT_EQ(last_fields_file(cont), final_fields) << label;
+      EXPECT_EQ(slurp(cont / final_fields), slurp(ref / final_fields)) << label;
     }
   }
-  std::printf("killed %d of 20 runs (the others finished first), continued %d from their last checkpoint\n", killed, continued);
+  std::printf("%s: killed %d of 20 runs (the others finished first), continued %d from their last checkpoint\n",
+              name.c_str(), killed, continued);
   EXPECT_GE(killed, 5);  // the kill times scale with the uninterrupted run's wall time, so most runs are killed
   EXPECT_GE(continued, 1);
+}
+
+}  // namespace
+
+TEST(Robustness, KilledFlowRunsLeaveWholeFilesAndContinueBitIdentically) {
+  kill_and_continue("kill", kSod,
+                    " -q --threads 1 --set fluid.mesh.nx=200 --set time.end_s=0.1 --set output.history_interval_s=0.002 "
+                    "--set output.restart_interval_s=0.01 --set output.fields_interval_s=0.02",
+                    0.1);
+}
+
+// Blade runs (in vacuum) checkpoint the same way: restart.bin every output.restart_interval_s of the impulse phase.
+// A coarse blade (4 x 8 x 2) at rest, 1 ms: about a second of wall time, 10 checkpoints.
+TEST(Robustness, KilledBladeRunsLeaveWholeFilesAndContinueBitIdentically) {
+  kill_and_continue("kill_blade", kVacuum,
+                    " -q --threads 1 --set rotor.rpm=0 --set mesh.span_elements=4 --set mesh.chord_elements=8 "
+                    "--set time.end_s=1e-3 --set output.history_interval_s=1e-5 --set output.restart_interval_s=1e-4 "
+                    "--set output.fields_interval_s=1e-3",
+                    1e-3);
 }

@@ -1,5 +1,5 @@
 // restart.bin (issue 6): a run stopped at t1 and continued from its restart.bin to t2 is bit-identical to the run that
-// went to t2 uninterrupted (history rows after t1, final fields, surface pressure, the restart.bin at t2); a restart
+// went to t2 uninterrupted (its whole history, final fields, surface pressure, the restart.bin at t2); a restart
 // file of another mesh, a damaged, truncated or missing one is a clear input error (exit 2) naming the file.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -31,16 +31,19 @@ TEST(PassageRestart, ContinuedRunIsBitIdenticalToTheUninterruptedOne) {
             0)
       << read_text(dir / "c.log");
 
-  // History: the continued run's rows are the uninterrupted run's rows after t1, to the last character.
+  // History: the continued run's rows after t1 are the uninterrupted run's, to the last character, and the rows up
+  // to t1 come with restart.bin (issue 15), so the continued record is the uninterrupted one, whole.
   const CsvText a = read_csv(dir / "a" / "history.csv"), c = read_csv(dir / "c" / "history.csv");
+  const CsvText b = read_csv(dir / "b" / "history.csv");
   EXPECT_EQ(a.header, c.header);
-  std::vector<std::vector<std::string>> a_after;
-  for (const auto& row : a.rows)
-    if (std::stod(row[0]) > 3e-4 * (1 + 1e-12)) a_after.push_back(row);
+  std::size_t before = 0;
+  for (const auto& row : a.rows) before += std::stod(row[0]) <= 3e-4 * (1 + 1e-12);
   ASSERT_GT(c.rows.size(), 20u);
-  EXPECT_EQ(c.rows.size(), a_after.size());
-  EXPECT_TRUE(c.rows == a_after) << "first rows: " << c.rows.front()[0] << " vs " << a_after.front()[0];
+  EXPECT_EQ(before, b.rows.size());
+  EXPECT_EQ(c.rows.size(), a.rows.size());
+  EXPECT_TRUE(c.rows == a.rows) << "first rows: " << c.rows.front()[0] << " vs " << a.rows.front()[0];
   EXPECT_EQ(std::stod(c.rows.back()[0]), 1e-3);
+  EXPECT_NE(read_text(dir / "c" / "history.csv").find("the rows up to it are that run's record"), std::string::npos);
 
   // Final state: restart.bin at t2 (header with time, step and case hash included), the fields and the surface pressure.
   for (const char* f : {"restart.bin", "fields/final.vtu", "surface_pressure.csv"}) {
