@@ -54,9 +54,15 @@ target_sources(tamale_solver PRIVATE fsi/reference_motion.cpp mesh/column_genera
 target_sources(tamale_solver PRIVATE core/state_io.cpp)  # issue 11: the numerics save their state without io/
 target_sources(tamale_solver PRIVATE lagrange/subcycle.cpp)  # issue 14: structural subcycling of the coupled model
 
-# issue 13: modal analysis about the steady rotating state and the `tamale modal` command (Spectra on Eigen)
-add_library(tamale_modal modal/modal.cpp modal/modal_command.cpp)
+# issue 13: modal analysis about the steady rotating state (Spectra on Eigen; numerics only, so the studies use it
+# for the damped relaxation's frequency) and the `tamale modal` command
+add_library(tamale_modal_core modal/modal.cpp)
+target_link_libraries(tamale_modal_core
+  PUBLIC tamale::solver
+  PRIVATE tamale::warnings Eigen3::Eigen)
+target_link_libraries(tamale_solver_io PRIVATE tamale_modal_core)
+add_library(tamale_modal modal/modal_command.cpp)
 target_link_libraries(tamale_modal
-  PUBLIC tamale::solver_io
+  PUBLIC tamale::solver_io tamale_modal_core
   PRIVATE tamale::warnings Eigen3::Eigen CLI11::CLI11 tamale_campbell)
 target_link_libraries(tamale PRIVATE tamale_modal)

@@ -16,6 +16,7 @@
 #include "solver/io/restart.hpp"
 #include "solver/io/run_writer.hpp"
 #include "solver/io/vtu_io.hpp"
+#include "solver/modal/modal.hpp"
 #include "solver/mesh/generators.hpp"
 #include "solver/time/dynamic_relaxation.hpp"
 #include "solver/time/every.hpp"
@@ -185,13 +186,24 @@ class BladeFields {
 namespace {
 
 nlohmann::json relax_record(const RelaxationResult& res, const RelaxConfig& c) {
-  return {{"converged", res.converged},     {"stops", res.stops},
-          {"steps", res.steps},             {"time_s", res.time_s},
-          {"final_peak_ratio", res.final_peak_ratio}, {"tolerance", c.tolerance},
-          {"residual", res.residual},     {"residual_tolerance", c.residual_tolerance}};
+  nlohmann::json j = {{"converged", res.converged},     {"stops", res.stops},
+                      {"steps", res.steps},             {"time_s", res.time_s},
+                      {"final_peak_ratio", res.final_peak_ratio}, {"tolerance", c.tolerance},
+                      {"residual", res.residual},     {"residual_tolerance", c.residual_tolerance}};
+  if (c.damped) {
+    j["damping_frequency_hz"] = res.omega1 / (2.0 * std::numbers::pi);
+    j["damping_frequency_from"] = c.damping_frequency_hz > 0 ? "relax.damping_frequency_hz" : "modal analysis at release";
+  }
+  return j;
 }
 
 }  // namespace
+
+RelaxConfig resolved_relax(const RelaxConfig& c, const LagrangeSolver& s) {
+  RelaxConfig r = c;
+  if (r.damped && !(r.damping_frequency_hz > 0)) r.damping_frequency_hz = lowest_frequency_hz(s);
+  return r;
+}
 
 RunSummary BladeStudy::run(const fs::path& out) {
   fs::create_directories(out);
@@ -241,7 +253,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
     rcsv << "t,step,energy_kinetic,tip_le_normal\n";
     progress.start_phase(0.0);
     bool ok = true;
-    rr.result = relax_dynamically(s, tc, config_.relax, ok, [&](double t, long step) {
+    rr.result = relax_dynamically(s, tc, resolved_relax(config_.relax, s), ok, [&](double t, long step) {
       if (step % 20 == 0)
         rcsv << csv_number(t) << ',' << step << ',' << csv_number(s.last_work().kinetic) << ','
              << csv_number(probes_.normal_displacement(s.nodes(), probes_.le)) << '\n';
@@ -387,7 +399,7 @@ void BladeStudy::save_restart(const fs::path& file, const std::vector<char>& his
   const RelaxationResult& r = relax_.result;
   const std::vector<double> relax{relax_.ran ? 1.0 : 0.0, r.converged ? 1.0 : 0.0, static_cast<double>(r.stops),
                                   static_cast<double>(r.steps), r.time_s, r.final_peak_ratio, r.residual,
-                                  relax_.tip_normal_m[0], relax_.tip_normal_m[1], relax_.tip_normal_m[2]};
+                                  relax_.tip_normal_m[0], relax_.tip_normal_m[1], relax_.tip_normal_m[2], r.omega1};
   state_io::put(payload, "blade.relax", relax);
   state_io::put(payload, "blade.history", history_rows);
   solver_->save_state(payload);
@@ -399,7 +411,7 @@ void BladeStudy::load_restart(const fs::path& file) {
   std::string payload;
   const RestartHeader h = read_restart_file(file, mesh_.num_nodes(), mesh_.num_elements(), payload);
   std::istringstream in(payload, std::ios::binary);
-  std::vector<double> relax(10);
+  std::vector<double> relax(11);
   try {
     state_io::get(in, "blade.loop", loop_);
     state_io::get(in, "blade.relax", relax);
@@ -416,7 +428,8 @@ void BladeStudy::load_restart(const fs::path& file) {
   relax_.result.time_s = relax[4];
   relax_.result.final_peak_ratio = relax[5];
   relax_.result.residual = relax[6];
-  std::copy(relax.begin() + 7, relax.end(), relax_.tip_normal_m);
+  std::copy(relax.begin() + 7, relax.begin() + 10, relax_.tip_normal_m);
+  relax_.result.omega1 = relax[10];
   // The impulse's load shape is the case's, not the state's: a torsion study continued from a bending run's
   // relaxed.bin takes eqs. (20)-(21) of its own impulse.* keys.
   set_impulse_shape(mesh_, config_.impulse, probes_, solver_->nodes());

@@ -84,6 +84,10 @@ class BladeStudy {
   std::string restart_from_sha_;        ///< case SHA-256 of the run that wrote it
 };
 
+/// The relaxation settings of a run: relax.method = "damped" without relax.damping_frequency_hz takes the solid's
+/// lowest natural frequency about the solver's current state (modal/modal.hpp; the blade at release).
+RelaxConfig resolved_relax(const RelaxConfig& relax, const LagrangeSolver& solver);
+
 /// The solid blocks of a mesh for the structure settings (every block is the blade steel for now).
 std::vector<SolidBlock> make_solid_blocks(const HexMesh& mesh, const StructureConfig& s);
 

@@ -439,8 +439,10 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     // kinetic-energy noise (569 stops in 5 ms on the coarse passage against 11 in 1.1 ms) and the force test does not
     // close (0.21 of the centripetal load after 5 ms, one trailing-edge node carrying it, against 6e-3).
     solver_->set_subcycling(false, study_.time.cfl);
+    const RelaxConfig relax = resolved_relax(study_.relax, s);
+    relax_frequency_hz_ = relax.damped ? relax.damping_frequency_hz : 0.0;
     const RelaxationResult res = relax_dynamically(
-        s, tc, study_.relax, ok,
+        s, tc, relax, ok,
         [&](double t, long step) {
           const double dt = t - t_prev;
           account_step(dt);
@@ -612,6 +614,11 @@ nlohmann::json FlowStudy::pre_phases_json() const {
       {"design_point_change", {{"mdot", change(p.relaxed_mdot, p.steady_mdot)},
                                {"pt_ratio", change(p.relaxed_pt_ratio, p.steady_pt_ratio)}}},
       {"wall_s", p.wall_s}};
+  if (relax_frequency_hz_ > 0) {  // relax.method = damped, relaxed by this run (a continued run: see the first one's)
+    j["pre_impulse"]["relax"]["damping_frequency_hz"] = relax_frequency_hz_;
+    j["pre_impulse"]["relax"]["damping_frequency_from"] =
+        study_.relax.damping_frequency_hz > 0 ? "relax.damping_frequency_hz" : "modal analysis at release";
+  }
   return j;
 }
 

@@ -96,6 +96,7 @@ class FlowStudy {
     double wall_s = 0;                      ///< wall time of the phases [s]
   };
   PrePhases pre_;
+  double relax_frequency_hz_ = 0;  ///< relax.method = damped: the frequency its damping was critical for (this run) [Hz]
   /// The held-blade steady phase (steady.csv) and the relaxation of the released blade (relax.csv), then relaxed.bin:
   /// the state at t = 0 of the impulse, from which other studies can start (--restart DIR/relaxed.bin).
   void run_pre_phases(const std::filesystem::path& out, Progress& progress);

@@ -102,10 +102,14 @@ StudyConfig read_config(CaseReader& r) {
                        "relax.damping_frequency_hz (for an undamped blade in flow, where stops stall)") == "damped";
   rx.damping_frequency_hz = r.number("relax.damping_frequency_hz", 0.0, 0, 1e7, "Hz",
                                      "relax.method = damped: the blade's lowest natural frequency at the speed "
-                                     "(tamale modal, or the vacuum run's bending peak)");
-  if (rx.damped && !(rx.damping_frequency_hz > 0))
-    r.error("relax.damping_frequency_hz", "relax.method = \"damped\" needs the blade's lowest natural frequency "
-                                          "(tamale modal CASE --rpm RPM gives it)");
+                                     "(tamale modal, or the vacuum run's bending peak); 0: from the modal analysis of "
+                                     "the blade about its state at release (stiffness hourglass forms; run.json "
+                                     "relax.damping_frequency_hz)");
+  if (rx.damped && !(rx.damping_frequency_hz > 0) && c.structure.hourglass == HourglassKind::Viscous)
+    r.error("relax.damping_frequency_hz", "relax.method = \"damped\" with structure.hourglass = \"viscous\" needs "
+                                          "the blade's lowest natural frequency (the vacuum run's bending peak): eq. "
+                                          "(15) has no stiffness, so no modal analysis gives it (tamale modal CASE "
+                                          "--rpm RPM does for a stiffness form)");
 
   TimeConfig& t = c.time;
   t.end_s = r.number("time.end_s", std::nullopt, 0, 1e3, "s", "simulated time after the impulse starts");

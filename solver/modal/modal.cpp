@@ -130,9 +130,12 @@ std::vector<ModeShape> compute_modes(const LagrangeSolver& s, int count, const T
   const NodeFields& n = s.nodes();
   const Index nn = n.size();
   std::vector<int> free_of(3 * static_cast<std::size_t>(nn), -1), dof;
+  // The solid's free components: in a coupled model the air's nodes have no stiffness here (K_T is the solid
+  // kernel's), so they are left out, and the modes are the blade's in vacuum about its current state.
+  const auto& medium = s.node_medium();
   for (Index i = 0; i < nn; ++i)
     for (int c = 0; c < 3; ++c)
-      if (!((n.fixed[i] >> c) & 1) && n.mass[i] > 0) {
+      if (!((n.fixed[i] >> c) & 1) && n.mass[i] > 0 && medium[i] == static_cast<std::uint8_t>(Medium::Solid)) {
         free_of[3 * i + c] = static_cast<int>(dof.size());
         dof.push_back(static_cast<int>(3 * i + c));
       }
@@ -183,6 +186,20 @@ std::vector<ModeShape> compute_modes(const LagrangeSolver& s, int count, const T
   }
   label_modes(modes, s, tip);
   return modes;
+}
+
+double lowest_frequency_hz(const LagrangeSolver& s) {
+  for (const auto& b : s.blocks())
+    if (b.hourglass == HourglassKind::Viscous)
+      throw InputError("relax.damping_frequency_hz: the blade's frequency cannot come from a modal analysis with "
+                       "structure.hourglass = \"viscous\" (eq. 15 is a damper, no stiffness); give it (the vacuum "
+                       "run's bending peak) or use a stiffness form");
+  const std::vector<ModeShape> modes = compute_modes(s, 1, {});
+  if (modes.empty() || !(modes.front().frequency_hz > 0))
+    throw SimulationError("relax.damping_frequency_hz: the lowest mode of the blade about its state at release is not "
+                          "a vibration (eigenvalue " + std::to_string(modes.empty() ? 0.0 : modes.front().eigenvalue) +
+                          "); give the frequency");
+  return modes.front().frequency_hz;
 }
 
 void label_modes(std::vector<ModeShape>& modes, const LagrangeSolver& s, const TipFrame& tip) {

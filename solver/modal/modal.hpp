@@ -47,6 +47,11 @@ TangentStiffness assemble_tangent_stiffness(const LagrangeSolver& solver);
 /// the eigen-solver does not converge.
 std::vector<ModeShape> compute_modes(const LagrangeSolver& solver, int count, const TipFrame& tip);
 
+/// The lowest natural frequency of the solid about the solver's current state [Hz] (relax.method = "damped"
+/// without relax.damping_frequency_hz). Throws InputError for a viscous hourglass block (eq. 15 has no stiffness: its
+/// hourglass patterns would be the lowest "modes") and SimulationError if the lowest mode is not a vibration.
+double lowest_frequency_hz(const LagrangeSolver& solver);
+
 /// Names the modes from the tip motion: flap (the mean of LE and TE along the tip-chord normal) against twist (half
 /// their difference) against chordwise and radial motion of the mid-chord tip node; numbered per family in order.
 void label_modes(std::vector<ModeShape>& modes, const LagrangeSolver& solver, const TipFrame& tip);

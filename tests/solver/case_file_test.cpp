@@ -118,11 +118,14 @@ TEST(CaseFile, OverridesReachArraysOfTablesByIndex) {
 
 // relax.method = "damped" is critical damping at a frequency the user must give (the blade's lowest): without it, an
 // input error naming the key and where to get the number, not a silent default.
+// relax.method = damped takes the blade's frequency from the key, or (0) from the modal analysis of a stiffness
+// hourglass form; eq. (15) is a damper, so with the viscous form the key is required.
 TEST(CaseFile, DampedRelaxationNeedsTheBladesFrequency) {
   const std::string p = write_case("damped", kGood);
-  const std::string e = error_of(p, {"relax.method=damped"});
+  const std::string e = error_of(p, {"relax.method=damped", "structure.hourglass=viscous"});
   EXPECT_NE(e.find("key 'relax.damping_frequency_hz'"), std::string::npos) << e;
   EXPECT_NE(e.find("tamale modal"), std::string::npos) << e;
+  EXPECT_EQ(error_of(p, {"relax.method=damped", "structure.hourglass=assumed_strain"}), "");
   CaseReader r(p, {"relax.method=damped", "relax.damping_frequency_hz=1388"});
   const StudyConfig c = read_config(r);
   r.finish();

@@ -208,20 +208,34 @@ TEST(InFlow, CoarsePassageStudy) {
 // side than the same blade relaxed in vacuum.
 TEST(InFlow, DampedRelaxationSettlesTheUndampedBlade) {
   const std::string as = " --set structure.hourglass=assumed_strain";
-  const std::string f = out_dir("damped"), v = out_dir("damped_vacuum");
+  const std::string f = out_dir("damped"), v = out_dir("damped_vacuum"), m = out_dir("damped_modal");
+  // No relax.damping_frequency_hz: the run takes the blade's lowest frequency about its state at release from the
+  // modal analysis of the solid alone (the air's nodes left out), which must be the vacuum blade's at that state.
   ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + f + kCoarse + as +
                 " --threads 1 --set fsi.steady_time_s=1e-3 --set output.average_window_s=2e-4"
-                " --set relax.method=damped --set relax.damping_frequency_hz=1387 --set relax.max_time_s=1.5e-3"
-                " --set time.end_s=1e-5"),
+                " --set relax.method=damped --set relax.max_time_s=1.5e-3 --set time.end_s=1e-5"),
             0);
   ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/vacuum.toml -o " + v + kCoarseBlade + as +
                 " --set relax.residual_tolerance=1e-2 --set relax.tolerance=1e-4 --set time.end_s=1e-5"),
             0);
+  ASSERT_EQ(std::system((kBin + "/tamale modal " + kSrc + "/cases/transonic-rotor/vacuum.toml -o " + m + kCoarseBlade + as +
+                         " --rpm 20000 --set relax.enabled=false -q > /dev/null 2>&1").c_str()),
+            0);
+  std::ifstream modes_in(m + "/modes.json");
+  const double f_modal = nlohmann::json::parse(modes_in)["speeds"][0]["modes"][0]["frequency_hz"].get<double>();
   const auto j = run_json(f);
   const auto& relax = j.at("pre_impulse").at("relax");
-  const double omega1 = 2 * M_PI * 1387;
-  std::printf("damped in flow: %g stops, %.3f ms, residual %.2e; design point %+.3f %% mdot, %+.3f %% pt ratio\n",
-              relax["stops"].get<double>(), 1e3 * relax["time_s"].get<double>(), relax["residual"].get<double>(),
+  const double f_auto = relax.at("damping_frequency_hz").get<double>();
+  EXPECT_EQ(relax.at("damping_frequency_from"), "modal analysis at release");
+  EXPECT_NEAR(f_auto, f_modal, 1e-9 * f_modal);
+  // At release the blade has no centrifugal prestress yet: below the relaxed blade's 1387 Hz (tamale modal), so the
+  // damping is about 0.87 of critical for the relaxing mode, and it converges at the rate ω_auto.
+  EXPECT_LT(f_auto, 1387.0);
+  EXPECT_GT(f_auto, 0.8 * 1387.0);
+  const double omega1 = 2 * M_PI * f_auto;
+  std::printf("damped in flow (%.1f Hz from the modal analysis): %g stops, %.3f ms, residual %.2e; design point "
+              "%+.3f %% mdot, %+.3f %% pt ratio\n",
+              f_auto, relax["stops"].get<double>(), 1e3 * relax["time_s"].get<double>(), relax["residual"].get<double>(),
               100 * j["pre_impulse"]["design_point_change"]["mdot"].get<double>(),
               100 * j["pre_impulse"]["design_point_change"]["pt_ratio"].get<double>());
   EXPECT_TRUE(relax.at("converged").get<bool>());
