@@ -7,9 +7,9 @@
 //            (seeds: every cases/**/*.toml and tests/data/**/*.toml, from the working directory, the source tree);
 //   set      the --set parser: a shipped case with 1-3 mutated overrides (keys from `tamale keys`, values mutated);
 //   vtu      read_vtu on mutated .vtu meshes (seeds: a box, an annular sector and the blade, written by write_vtu);
-//   restart  read_restart_file and the flow restart path (FlowStudy with restart.file) on mutated restart.bin files
-//            (seed: the restart.bin of a short run of a 4-element box), half with the payload checksum repaired so
-//            the mutation reaches the state fields.
+//   restart  read_restart_file and the restart paths (FlowStudy and BladeStudy with restart.file) on mutated
+//            restart.bin files (seeds, in turn: the restart.bin of a short run of a 4-element box and of a 2 x 2 x 2
+//            blade), half with the payload checksum repaired so the mutation reaches the state fields.
 // Every input must be accepted or rejected by an InputError whose message names the file (or the --set override);
 // any other exception is a finding, a crash kills the process. The input being tried is always on disk in --keep DIR
 // (default: a temporary folder), so a crash leaves it behind. Exit 0 when nothing was found, 1 otherwise.
@@ -273,6 +273,26 @@ RestartSeed restart_seed(const fs::path& dir) {
   return s;
 }
 
+// A blade run's restart.bin (issue 15: blade runs continue too): the reference blade case at 2 x 2 x 2 elements,
+// at rest, a few steps.
+const std::vector<std::string> kTinyBladeSets = {"mesh.span_elements=2", "mesh.chord_elements=2", "rotor.rpm=0",
+                                                 "time.end_s=1e-7"};
+
+RestartSeed blade_restart_seed(const fs::path& dir) {
+  RestartSeed s;
+  s.case_file = dir / "tiny_blade.toml";
+  spit(s.case_file, slurp("cases/transonic-rotor/vacuum.toml"));
+  CaseReader r(s.case_file.string(), kTinyBladeSets);
+  StudyConfig c = read_config(r);
+  r.finish();
+  BladeStudy study(c, build_study_mesh(c, dir), {s.case_file.string(), r.sha256(), {}, r.resolved()}, true);
+  const fs::path run = dir / "seed_blade_run";
+  fs::remove_all(run);
+  study.run(run);
+  s.bytes = slurp(run / "restart.bin");
+  return s;
+}
+
 std::uint64_t fnv1a(const char* p, std::size_t n) {
   std::uint64_t h = 14695981039346656037ull;
   for (std::size_t i = 0; i < n; ++i) {
@@ -355,7 +375,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::vector<std::string> vtus = vtu_seeds(keep);
-  const RestartSeed restart = restart_seed(keep);
+  const RestartSeed restart = restart_seed(keep), blade_restart = blade_restart_seed(keep);
   std::vector<std::string> keys;
   {
     CaseReader r;
@@ -369,6 +389,10 @@ int main(int argc, char** argv) {
   const FlowConfig tiny_flow = read_flow_config(tiny_reader, tiny_study);
   tiny_reader.finish();
   const std::int64_t tiny_nodes = 5 * 2 * 2, tiny_elements = 4;
+  CaseReader blade_reader(blade_restart.case_file.string(), kTinyBladeSets);
+  const StudyConfig tiny_blade = read_config(blade_reader);
+  blade_reader.finish();
+  const HexMesh tiny_blade_mesh = build_study_mesh(tiny_blade, keep);
 
   const std::vector<std::string> targets =
       target == "all" ? std::vector<std::string>{"case", "set", "vtu", "restart"} : std::vector<std::string>{target};
@@ -429,8 +453,10 @@ int main(int argc, char** argv) {
         file = vtu_file.string();
         read_vtu(vtu_file);
       } else {
-        std::string bytes = restart.bytes;
-        mut.mutate(bytes, restart.bytes, false);
+        const bool blade = mut.chance(50);
+        const RestartSeed& seed_file = blade ? blade_restart : restart;
+        std::string bytes = seed_file.bytes;
+        mut.mutate(bytes, seed_file.bytes, false);
         if (mut.chance(50)) repair_checksum(bytes);
         spit(restart_file, bytes);
         file = restart_file.string();
@@ -444,10 +470,17 @@ int main(int argc, char** argv) {
           continue;
         }
         std::string payload;
-        read_restart_file(restart_file, tiny_nodes, tiny_elements, payload);
-        StudyConfig sc = tiny_study;
-        sc.restart_file = restart_file.string();
-        FlowStudy study(sc, tiny_flow, {restart.case_file.string(), "", {}, {}}, true);
+        if (blade) {
+          read_restart_file(restart_file, tiny_blade_mesh.num_nodes(), tiny_blade_mesh.num_elements(), payload);
+          StudyConfig sc = tiny_blade;
+          sc.restart_file = restart_file.string();
+          BladeStudy study(sc, tiny_blade_mesh, {blade_restart.case_file.string(), "", {}, {}}, true);
+        } else {
+          read_restart_file(restart_file, tiny_nodes, tiny_elements, payload);
+          StudyConfig sc = tiny_study;
+          sc.restart_file = restart_file.string();
+          FlowStudy study(sc, tiny_flow, {restart.case_file.string(), "", {}, {}}, true);
+        }
       }
       ++st.accepted;
     } catch (const InputError& e) {
