@@ -211,6 +211,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
   RunSummary summary;
   LoopState& L = loop_;
   const bool restarted = !restart_from_.empty();
+  L.rpm = config_.rotor.rpm;
   if (!restarted) L.dt_min = INFINITY;
   LagrangeSolver& s = *solver_;
   const TimeStepController tc{config_.time.cfl, config_.time.dt_max_s, config_.time.growth};
@@ -433,6 +434,10 @@ void BladeStudy::load_restart(const fs::path& file) {
   // The impulse's load shape is the case's, not the state's: a torsion study continued from a bending run's
   // relaxed.bin takes eqs. (20)-(21) of its own impulse.* keys.
   set_impulse_shape(mesh_, config_.impulse, probes_, solver_->nodes());
+  if (loop_.rpm != config_.rotor.rpm)
+    throw InputError(file.string() + ": the restart state is of the blade at " + csv_number(loop_.rpm) +
+                     " rev/min; this case runs at rotor.rpm = " + csv_number(config_.rotor.rpm) +
+                     " (its relaxed deflection and prestress are of that speed: restart from a run at this speed)");
   if (!(config_.time.end_s > loop_.t))
     throw InputError(file.string() + ": the restart state is at t = " + csv_number(loop_.t) + " s; time.end_s = " +
                      csv_number(config_.time.end_s) + " s must be later");

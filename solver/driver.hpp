@@ -63,6 +63,7 @@ class BladeStudy {
     double e_int = 0, w_hg = 0, w_ext = 0, w_body = 0;       ///< energy sums of the history's balance [J]
     double dt_min = 0, dt_max = 0;                           ///< of the steps taken so far [s]
     std::int64_t next_sample = 1, next_field = 1, last_field_step = 0;  ///< history and dump counters
+    double rpm = 0;  ///< the speed the state is at (a restart at another speed is refused: its relaxed state is not)
   };
 
  private:

@@ -214,4 +214,8 @@ TEST(BladeRestart, RelaxedStateStartsAnotherImpulse) {
   EXPECT_EQ(jd["restart"]["from_t_s"], 0.0);
   EXPECT_FALSE(fs::exists(d / "relax.csv"));
   EXPECT_FALSE(fs::exists(d / "relaxed.bin"));
+  // A state of another speed is refused (its deflection and prestress are of 20,000 rpm), naming file and key.
+  EXPECT_EQ(run(common + " --set rotor.rpm=10000 --restart " + (a / "relaxed.bin").string() + " -o " + d.string(), &out), 2);
+  EXPECT_NE(out.find((a / "relaxed.bin").string()), std::string::npos) << out;
+  EXPECT_NE(out.find("rotor.rpm = 10000"), std::string::npos) << out;
 }
