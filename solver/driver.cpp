@@ -294,7 +294,7 @@ RunSummary BladeStudy::run(const fs::path& out) {
        << "\n# medium: vacuum\n";
   if (restarted)
     hist << "# restart: " << restart_from_.string() << " at t = " << csv_number(L.t) << " s, step " << L.step
-         << " (the rows up to it are that run's record)\n";
+         << (history_rows_.empty() ? " (rows continue after it)\n" : " (the rows up to it are that run's record)\n");
   write_blade_history_metadata(hist, config_);
   hist << "t,step,dt,tip_le_normal,tip_mid_normal,tip_te_normal,energy_kinetic,energy_internal,energy_strain,"
           "work_hourglass,work_external,work_body,energy_balance\n";
