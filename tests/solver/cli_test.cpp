@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "test_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -122,21 +124,8 @@ TEST(Cli, FailedRunStopsWithTheLastGoodStateAndNoWholeLookingHistory) {
 
 namespace {
 
-// History rows (no # lines, no header) with t > t0.
 std::vector<std::string> rows_after(const fs::path& history, double t0) {
-  std::vector<std::string> rows;
-  std::istringstream in(slurp(history));
-  std::string line;
-  bool header = false;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      continue;
-    }
-    if (t0 < 0 || std::stod(line.substr(0, line.find(','))) > t0 * (1 + 1e-12)) rows.push_back(line);
-  }
-  return rows;
+  return tamale::test::history_rows_after(slurp(history), t0);
 }
 
 // A rotating blade with a short relaxation, so the relaxed state and its report are in the restart state too.

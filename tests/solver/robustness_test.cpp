@@ -22,6 +22,7 @@
 #include "solver/io/case_file.hpp"
 #include "solver/io/restart.hpp"
 #include "solver/io/vtu_io.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -412,19 +413,7 @@ void expect_whole_files(const fs::path& dir, const std::string& when, std::int64
 }
 
 std::vector<std::string> rows_after(const fs::path& history, double t0) {
-  std::vector<std::string> rows;
-  std::istringstream in(slurp(history));
-  std::string line;
-  bool header = false;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      continue;
-    }
-    if (std::stod(line.substr(0, line.find(','))) > t0 * (1 + 1e-12)) rows.push_back(line);
-  }
-  return rows;
+  return tamale::test::history_rows_after(slurp(history), t0);
 }
 
 // The last file fields.pvd lists (the run's final state).

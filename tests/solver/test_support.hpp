@@ -2,6 +2,8 @@
 #pragma once
 #include <cmath>
 #include <functional>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <vector>
@@ -11,6 +13,24 @@
 #include "solver/time/time_step.hpp"
 
 namespace tamale::test {
+
+/// The data rows of a history.csv text (no `#` lines, no header) whose time t (the first column) is after t0; all of
+/// them when t0 < 0. What a continued run is compared on.
+inline std::vector<std::string> history_rows_after(const std::string& history_text, double t0) {
+  std::vector<std::string> rows;
+  std::istringstream in(history_text);
+  std::string line;
+  bool header = false;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (!header) {
+      header = true;
+      continue;
+    }
+    if (t0 < 0 || std::stod(line.substr(0, line.find(','))) > t0 * (1 + 1e-12)) rows.push_back(line);
+  }
+  return rows;
+}
 
 inline SolidBlock solid_block(const HexMesh& mesh, double youngs, double poisson, double density,
                               HourglassKind hg = HourglassKind::Viscous, double q_hg = 0.1, bool orthogonal = false) {
