@@ -457,11 +457,38 @@ void kill_and_continue(const std::string& name, const std::string& case_file, co
       ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
-    const double delay = when(rng);
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
-    ::kill(pid, SIGKILL);
+    // Every other kill waits for the run's first checkpoint (its own run.json, then restart.bin: the reused
+    // directory's old files are gone by then), so that continuations are tried however slow a loaded machine makes
+    // the runs against the uninterrupted one's wall time; the others fall anywhere in the run's life.
+    double delay = when(rng);
     int status = 0;
-    ::waitpid(pid, &status, 0);
+    bool exited = false;
+    if (k % 2 == 1) {
+      const auto t_start = std::chrono::steady_clock::now();
+      auto ours = [&] {
+        std::ifstream in(run / "run.json");
+        std::stringstream text;
+        text << in.rdbuf();
+        return contains(text.str(), "\"pid\": " + std::to_string(pid));
+      };
+      while (std::chrono::steady_clock::now() - t_start < std::chrono::seconds(120)) {
+        if (::waitpid(pid, &status, WNOHANG) == pid) {
+          exited = true;
+          break;
+        }
+        if (ours() && fs::exists(run / "restart.bin")) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+      delay = 0.2 * (delay - 0.02);  // then a little further into the run
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+      delay += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    } else {
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    }
+    if (!exited) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+    }
     const std::string label = name + ": kill " + std::to_string(k) + " at " + std::to_string(delay) + " s";
     if (!fs::exists(run)) continue;  // killed before it made its directory
     expect_whole_files(run, label, nodes, elements);
