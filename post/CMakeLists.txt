@@ -3,6 +3,7 @@
 add_library(tamale_post
   fft.cpp
   series.cpp
+  baseline.cpp
   spectrum.cpp
   mode_filter.cpp
   extrema.cpp

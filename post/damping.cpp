@@ -365,6 +365,16 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     report.interface_work.note = std::string("interface-work estimate failed: ") + e.what();
     report.warnings.push_back(report.interface_work.note);
   }
+  if (const auto b = flow.metadata.find("baseline"); b != flow.metadata.end()) {
+    // baseline.hpp: the energies and the interface work are quadratic in the motion, so the unimpulsed run's part of
+    // them cannot be taken out of scalar histories (the cross terms of the two motions, forced in the same band, stay).
+    report.interface_work.available = false;
+    report.interface_work.note = "interface-work estimate not available with a baseline: the blade's energy and the "
+                                 "interface work are quadratic in the motion, so " + b->second +
+                                 "'s part of them does not subtract";
+    report.notes.push_back("flow response = " + flow.source.string() + " less the unimpulsed baseline " + b->second +
+                           " (displacement columns; both from one relaxed state)");
+  }
   for (const auto& w : report.interface_work.warnings) report.warnings.push_back("interface work: " + w);
   for (auto& d : report.modes)
     for (const auto& iw : report.interface_work.modes)

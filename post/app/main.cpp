@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "post/baseline.hpp"
 #include "post/compare.hpp"
 #include "post/damping.hpp"
 #include "post/error.hpp"
@@ -142,6 +143,11 @@ int main(int argc, char** argv) {
   std::string vacuum, flow;
   damping->add_option("--vacuum", vacuum, "run in vacuum (directory or CSV)")->required();
   damping->add_option("--flow", flow, "run in flow (directory or CSV)")->required();
+  std::string baseline;
+  damping->add_option("--baseline", baseline,
+                      "in-flow run without impulse (impulse.mode=none) from the flow run's relaxed state: its blade "
+                      "displacements are subtracted from the flow run's, leaving the impulse's free decay (the passage "
+                      "forces the blade by itself); no interface-work estimate then");
   AnalysisArgs damping_args;
   damping_args.add_to(damping);
 
@@ -200,7 +206,9 @@ int main(int argc, char** argv) {
         write_json({{"runs", runs}, {"modes", runs.front()["modes"]}}, mode_args.json);
       }
     } else if (damping->parsed()) {
-      const auto report = analyse_damping(read_series(vacuum), read_series(flow), damping_args.options());
+      const Series flow_series =
+          baseline.empty() ? read_series(flow) : subtract_baseline(read_series(flow), read_series(baseline));
+      const auto report = analyse_damping(read_series(vacuum), flow_series, damping_args.options());
       if (damping_args.json != "-") std::cout << table4_markdown(report);
       write_json(damping_json(report), damping_args.json);
     } else if (compare->parsed()) {

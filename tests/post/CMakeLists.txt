@@ -4,7 +4,7 @@ set(TAMALE_TEST_LIBS tamale::post)
 tamale_add_test(tamale_post_unit unit test_series.cpp test_spectrum.cpp test_fit.cpp test_compare.cpp test_riemann.cpp
   test_line_csv.cpp)
 tamale_add_test(tamale_post_verification verification test_mode_filter.cpp test_damping.cpp test_solver_reference.cpp
-  test_interface_work.cpp)
+  test_interface_work.cpp test_baseline.cpp)
 target_compile_definitions(tamale_post_verification PRIVATE TAMALE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # tamale-post figures with damping's mode options (FigureOptions::analysis): once post/ builds tamale::post_figures.
 if(TARGET tamale::post_figures)
@@ -58,6 +58,14 @@ if(TARGET tamale::post_figures)
   set_tests_properties(post_cli_figures_mode_options PROPERTIES LABELS cli
     PASS_REGULAR_EXPRESSION "fig11_impulse_bending_filtered.png [^\n]*ζ_a = 0.001301 " FAIL_REGULAR_EXPRESSION "torsion")
 endif()
+# damping --baseline (post/baseline.hpp) takes only an unimpulsed in-flow twin of the flow run; the synthetic pair
+# is no flow run, so it is refused as input (exit 2) with both files named.
+post_cli_test(damping_baseline_refused 2 damping --vacuum ${post_data}/reference-run --flow ${post_data}/reference-flow
+  --baseline ${post_data}/reference-run)
+add_test(NAME post_cli_damping_baseline_says_why COMMAND ${post_cli} damping --vacuum ${post_data}/reference-run
+  --flow ${post_data}/reference-flow --baseline ${post_data}/reference-run)
+set_tests_properties(post_cli_damping_baseline_says_why PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "reference-flow/history.csv less baseline [^ ]*reference-run/history.csv: the baseline is not a flow run")
 add_test(NAME post_cli_damping_mode_names COMMAND ${post_cli} damping --vacuum ${post_data}/reference-run
   --flow ${post_data}/reference-flow --mode-names bending --max-modes 1)
 set_tests_properties(post_cli_damping_mode_names PROPERTIES LABELS cli
