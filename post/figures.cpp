@@ -3,6 +3,8 @@
 // figure says in its caption which figure of Gottfried & Fleeter it corresponds to. A figure whose analysis fails
 // (no peak, too few extrema) is listed in index.md with the reason; only when nothing at all can be drawn is it an error.
 #include "post/figures.hpp"
+
+#include "post/baseline.hpp"
 #include "post/text_file.hpp"
 
 #include <vtkCellData.h>
@@ -66,6 +68,7 @@ struct Run {
   FlowSet flow_set = FlowSet::other;
   bool mesh_has_blade = true;       ///< run.json mesh.blocks names a "blade" block (or does not list blocks)
   nlohmann::json run_json;
+  bool less_baseline = false;       ///< series is this flow run less FigureOptions::baseline (post/baseline.hpp)
 };
 
 std::string lower(std::string s) {
@@ -202,6 +205,12 @@ Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& option
       break;
     }
   run.medium = medium_of(meta, run_json, dir);
+  // An impulsed in-flow run less the unimpulsed baseline: the impulse's free decay alone (tamale-post damping --baseline).
+  if (!options.baseline.empty() && run.series && run.medium == Medium::flow &&
+      (!meta.count("impulse_mode") || meta.at("impulse_mode") != "none")) {
+    run.series = subtract_baseline(*run.series, read_series(options.baseline));
+    run.less_baseline = true;
+  }
   run.run_json = std::move(run_json);
   if (index < options.names.size()) {
     run.name = options.names[index];
@@ -681,6 +690,7 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     const std::string tag = (imp.empty() ? std::string("impulse") : imp) + suffix;
     std::string extra;
     if (std::isfinite(fl->hourglass_q)) extra = ", Q_hg = " + fmt("%.3g", fl->hourglass_q);
+    if (fl->less_baseline) extra += ", in flow less the unimpulsed baseline";
     if (before_no) {
       const std::string cap = "Tip leading-edge displacement for " + impulse_text(imp) + extra +
                               " before filtering (cf. Fig. " + std::to_string(before_no) + ")";

@@ -23,6 +23,9 @@ struct FigureOptions {
   /// by `column` above. Without names the modes are fitted as bending, torsion in frequency order and shown under
   /// names chosen from the impulse (a torsion run's one mode is "torsion"); with names, under those names.
   AnalysisOptions analysis;
+  /// An in-flow run without impulse from the flow runs' relaxed state (tamale-post damping --baseline): when set,
+  /// every impulsed flow run's history is taken less it (post/baseline.hpp), so the pairs show the free decay.
+  std::filesystem::path baseline;
 };
 
 /// One drawn figure.

@@ -178,6 +178,9 @@ int main(int argc, char** argv) {
   figures->add_option("--height", figure_options.height, "image height [px]")->capture_default_str();
   figures->add_option("--column", figure_options.column, "history column")->capture_default_str();
   figures->add_option("--names", figure_names, "legend names of the runs, comma separated");
+  figures->add_option("--baseline", figure_options.baseline,
+                      "in-flow run without impulse from the flow runs' relaxed state: the pairs show each impulsed "
+                      "flow run less it (as damping --baseline)");
   ModeSelectionArgs figure_modes;  // the per-mode fits of Figs. 6-13 and fig_interface_work, as damping's
   figure_modes.add_to(figures, "--mode-names");
 #endif

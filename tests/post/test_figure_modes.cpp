@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "post/baseline.hpp"
 #include "post/damping.hpp"
 #include "post/figures.hpp"
 #include "post/series.hpp"
@@ -162,4 +163,43 @@ TEST(FigureModeOptions, NamesAndWindowsReachTheFits) {
   EXPECT_EQ(fit_label(record(recs, "fig_interface_work_bending.png")),
             "fit Σ ζ_a,k ∫2ω_k E_k dt: first ζ_a = " + g4(d.modes[0].zeta_aero_iw) +
                 ", second ζ_a = " + g4(d.modes[1].zeta_aero_iw));
+}
+
+// figures --baseline (FigureOptions::baseline): the impulsed flow run is drawn and fitted less the unimpulsed
+// baseline, as tamale-post damping --baseline analyses it. The flow record carries a forced 1250 Hz response growing
+// to 1e-4 m (the passage forcing the blade by itself) that the baseline also has.
+TEST(FigureModeOptions, BaselineIsTakenOutOfTheFlowRunAsDampingDoes) {
+  const fs::path root = scratch("runs_baseline");
+  const Pair p = write_pair(root);
+  const auto forcing = [](double t) { return 1e-4 * (t / 0.02) * std::sin(2 * 3.141592653589793 * 1250 * t); };
+  Series flow = read_series(p.flow), base = flow;
+  const auto k = static_cast<std::size_t>(std::find(flow.names.begin(), flow.names.end(), "tip_le_normal") -
+                                          flow.names.begin());
+  ASSERT_LT(k, flow.names.size());
+  const double start = flow.columns[k][0];  // both runs leave the same relaxed state at t = 0
+  for (std::size_t i = 0; i < flow.t.size(); ++i) {
+    flow.columns[k][i] += forcing(flow.t[i]);
+    base.columns[k][i] = start + forcing(flow.t[i]);
+  }
+  write_history(p.flow, flow, "flow");
+  base.metadata = {{"medium", "flow"}, {"impulse_mode", "none"}, {"rpm", "20000"}};  // the baseline: no impulse
+  fs::create_directories(root / "flow_none");
+  std::ofstream(root / "flow_none" / "history.csv") << synthetic::history_csv(base);
+  FigureOptions o = small();
+  o.analysis.names = {"bending"};
+  o.analysis.peaks.max_modes = 1;
+  o.baseline = root / "flow_none";
+  const auto recs = write_figures({p.vacuum, p.flow}, scratch("out_baseline"), o);
+  const auto net = subtract_baseline(read_series(p.flow), read_series(o.baseline));
+  const DampingReport d = analyse_damping(read_series(p.vacuum), net, o.analysis);
+  const DampingReport raw = analyse_damping(read_series(p.vacuum), read_series(p.flow), o.analysis);
+  ASSERT_EQ(d.modes.size(), 1U);
+  std::printf("bending zeta_a less baseline %.5f (exact 0.0013), without %.5f\n", d.modes[0].zeta_aero,
+              raw.modes[0].zeta_aero);
+  EXPECT_NEAR(d.modes[0].zeta_aero, 0.0013, 0.05 * 0.0013);
+  EXPECT_GT(std::abs(raw.modes[0].zeta_aero - 0.0013), 0.2 * 0.0013);  // the forcing matters without it
+  const FigureRecord& fig07 = record(recs, "fig07_bending_envelope_fit.png");
+  EXPECT_NE(fig07.caption.find("less the unimpulsed baseline"), std::string::npos) << fig07.caption;
+  EXPECT_NE(fig07.caption.find("ζ_a = " + g4(d.modes[0].zeta_aero) + " "), std::string::npos) << fig07.caption;
+  for (const auto& r : recs) EXPECT_NE(r.file, "fig_interface_work_bending.png");  // n/a less a baseline
 }
