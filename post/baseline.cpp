@@ -26,14 +26,17 @@ Series subtract_baseline(const Series& run, const Series& baseline, double start
       run.metadata_number("rpm") != baseline.metadata_number("rpm"))
     throw InputError(pair + "the runs turn at " + run.metadata.at("rpm") + " and " + baseline.metadata.at("rpm") +
                      " rpm");
-  // Both grids are multiples of the sample interval from t = 0; allow printing round-off at the ends.
-  const double slack = 1e-6 * std::max(run.dt, baseline.dt);
+  // Both runs sample at the first step end at or after each multiple of the interval, so their grids agree to a
+  // fraction of a sample, and a grid rebuilt from the median step (series.hpp) may end a fraction of a sample short:
+  // half a sample of slack at the ends (the spline below is clamped into the baseline's span there).
+  const double slack = 0.5 * std::max(run.dt, baseline.dt);
   if (baseline.t.front() > run.t.front() + slack || baseline.t.back() < run.t.back() - slack)
     throw InputError(pair + "the baseline spans " + format_number(baseline.t.front()) + " to " +
                      format_number(baseline.t.back()) + " s, the run " + format_number(run.t.front()) + " to " +
                      format_number(run.t.back()) + " s: run the baseline to time.end_s >= " +
                      format_number(run.t.back()));
-  const bool same_grid = std::abs(baseline.dt - run.dt) <= 1e-9 * run.dt && std::abs(baseline.t.front() - run.t.front()) <= slack &&
+  const bool same_grid = std::abs(baseline.dt - run.dt) <= 1e-12 * run.dt &&
+                         std::abs(baseline.t.front() - run.t.front()) <= 1e-12 * run.dt &&
                          baseline.t.size() >= run.t.size();
   std::vector<double> at = run.t;  // clamp the ends into the baseline's span for the spline
   for (double& v : at) v = std::clamp(v, baseline.t.front(), baseline.t.back());

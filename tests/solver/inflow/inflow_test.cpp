@@ -1,8 +1,10 @@
 // The in-flow study of cases/transonic-rotor/flow.toml (issue 12, paper p. 6-8) on the coarse passage: the flow about
 // the held blade, the blade released and relaxed in the flowing air, the impulse at t = 0; relaxed.bin continues it;
-// the air damps the blade (ζ_a > 0 by the paper's method and the energy the air takes, eq. 22).
+// the air damps the blade (ζ_a > 0 by the paper's method and the energy the air takes, eq. 22), also less an unimpulsed
+// baseline run from the same relaxed state (tamale-post damping --baseline).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -188,6 +190,41 @@ void the_air_takes_energy_from_the_vibrating_blade(const InFlowRun& r) {
   EXPECT_GT(number(m, "zeta_aero_interface_work"), 0.0);
 }
 
+void a_baseline_takes_out_the_passages_own_motion(const InFlowRun& r) {
+  SCOPED_TRACE("a_baseline_takes_out_the_passages_own_motion");
+  // The unimpulsed run from the same relaxed state (impulse.mode = none): the blade moves only as the flowing passage
+  // drives it (post/baseline.hpp), and tamale-post damping --baseline analyses the impulsed run less it.
+  const std::string b = out_dir("baseline");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + b + kCoarse + kPhases +
+                " --threads 1 --set impulse.mode=none --set time.end_s=3.5e-3 --set output.history_interval_s=5e-6"
+                " --restart " + r.dir + "/relaxed.bin"),
+            0);
+  const auto hf = tamale::post::read_series(r.dir, 20), hb = tamale::post::read_series(b, 20);
+  EXPECT_EQ(hb.metadata.at("impulse_mode"), "none");
+  const auto& xf = hf.column("tip_le_normal");
+  const auto& xb = hb.column("tip_le_normal");
+  EXPECT_EQ(xb.front(), xf.front());  // one relaxed state, bit for bit
+  double moved_f = 0, moved_b = 0;    // over the first 0.5 ms, where the impulse response is largest
+  for (std::size_t i = 0; i < std::min(hf.size(), hb.size()) && hf.t[i] <= 0.5e-3; ++i) {
+    moved_f = std::max(moved_f, std::fabs(xf[i] - xf.front()));
+    moved_b = std::max(moved_b, std::fabs(xb[i] - xb.front()));
+  }
+  std::printf("tip LE motion over 0.5 ms: impulsed %.3e m, baseline %.3e m\n", moved_f, moved_b);
+  EXPECT_GT(moved_b, 0.0);              // the passage does drive the blade
+  EXPECT_LT(moved_b, 0.1 * moved_f);    // much less than the 1 N impulse does (measured: 3 %)
+  const std::string vac = out_dir("vacuum_impulse"), json = out_dir("damping_baseline") + ".json";
+  const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + r.dir + " --baseline " + b +
+                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(json);
+  const auto d = nlohmann::json::parse(in);
+  const auto& m = d.at("modes").at(0);
+  std::printf("coarse bending less the baseline: zeta_a: paper's method %.5f, pencil %.5f\n",
+              m.at("zeta_aero").get<double>(), number(m, "zeta_aero_alt"));
+  EXPECT_GT(m.at("zeta_aero").get<double>(), 0.0);
+  EXPECT_TRUE(std::isnan(number(m, "zeta_aero_interface_work")));  // n/a less a baseline
+}
+
 TEST(InFlow, CoarsePassageStudy) {
   const InFlowRun r;
   ASSERT_EQ(r.rc, 0);
@@ -195,6 +232,7 @@ TEST(InFlow, CoarsePassageStudy) {
   the_air_bends_the_blade_further_toward_its_suction_side(r);
   continues_from_the_relaxed_state(r);
   the_air_takes_energy_from_the_vibrating_blade(r);
+  a_baseline_takes_out_the_passages_own_motion(r);  // after it: uses its vacuum run
 }
 
 }  // namespace
