@@ -72,6 +72,13 @@ void check_vtu_header(const std::filesystem::path& path, const std::string& byte
   if (appended != std::string::npos) {
     const std::size_t underscore = bytes.find('_', appended);
     if (underscore == std::string::npos) throw InputError(name + "<AppendedData> without its '_' data marker");
+    // Only white space between the tag and the marker: anything else (tamale_fuzz seed 7: a '<' there) moves where
+    // VTK's parser starts the data away from where these checks read the block headers, and VTK then allocates what
+    // a header read from the wrong place says (several GB).
+    const std::size_t tag_end = bytes.find('>', appended);
+    if (tag_end == std::string::npos || tag_end > underscore ||
+        bytes.find_first_not_of(" \t\r\n", tag_end + 1) != underscore)
+      throw InputError(name + "text between <AppendedData> and its '_' data marker");
     data_size = bytes.size() - underscore - 1;
   }
   if (xml.find("<VTKFile") == std::string::npos) throw InputError(name + "no <VTKFile> element");

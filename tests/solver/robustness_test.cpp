@@ -2,6 +2,8 @@
 // path and the cause and leaves no partial file under a final name; run directories never mix two runs.
 // Each test reproduces one finding of the issue. The binaries are found next to this test (build/tests/../bin).
 #include <gtest/gtest.h>
+
+#include <cctype>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -164,6 +166,22 @@ TEST(Robustness, DamagedMeshFileNamesTheCaseFileAndKey) {
     spit(dir / "twice.vtu", bad);
     EXPECT_EQ(cli("mesh " + kVacuum + " -o " + (dir / "out.vtu").string() + " --set mesh.file=" + (dir / "twice.vtu").string(), &out), 2) << out;
     EXPECT_TRUE(contains(out, "two arrays named 'block' in <CellData>")) << out;
+  }
+  // Text between <AppendedData> and its '_' marker (tamale_fuzz seed 7: one blank turned into '<'): VTK then starts
+  // the data elsewhere than the block-header checks read it, and on the fuzzer's compressed blade seed allocated
+  // what a header read from the wrong place said (bad_alloc under the fuzzer's 3 GB limit). Refused before VTK reads.
+  {
+    std::string bad = good;
+    const auto marker = bad.find('_', bad.find("<AppendedData"));
+    ASSERT_NE(marker, std::string::npos);
+    ASSERT_TRUE(std::isspace(static_cast<unsigned char>(bad[marker - 1])));
+    bad[marker - 1] = '<';
+    spit(dir / "marker.vtu", bad);
+    EXPECT_EQ(cli("mesh " + kVacuum + " -o " + (dir / "out.vtu").string() + " --set mesh.file=" + (dir / "marker.vtu").string(),
+                  &out),
+              2)
+        << out;
+    EXPECT_TRUE(contains(out, "text between <AppendedData> and its '_' data marker")) << out;
   }
   // A truncated file (the appended data cut short) and a file of zeros.
   for (const std::string& bad : {good.substr(0, good.size() / 2), std::string(4000, '\0')}) {
