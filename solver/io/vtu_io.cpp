@@ -167,6 +167,10 @@ void check_vtu_header(const std::filesystem::path& path, const std::string& byte
         section.clear();
       }
     }
+    // Inside a section only array elements (tamale_fuzz seeds 9 and 10: '<Array type="String" Name=...' cut to
+    // '<Ar Name=...' in <FieldData> made VTK's reader dereference a null pointer, exit 139).
+    if (!section.empty() && !is_array && tag.size() > 1 && tag[1] != '/' && tag.rfind("<" + section, 0) != 0)
+      throw InputError(name + "'" + tag.substr(0, 40) + "' in <" + section + ">: only <DataArray> or <Array> elements");
     if (is_array) {
       if (section.empty()) throw InputError(name + "an array outside <Points>, <Cells>, <PointData>, <CellData>, <FieldData>");
       const std::string array_name = attribute(tag, "Name", found);

@@ -141,7 +141,9 @@ TEST(Robustness, DamagedMeshFileNamesTheCaseFileAndKey) {
                             {"NumberOfPoints=\"", "NumberOfPoints=\"-"},
                             {"NumberOfComponents=\"3\"", "NumberOfComponents=\"-3\""},
                             {"offset=\"0\"", "offset=\"999999999\""},
-                            {"UnstructuredGrid", "PolyData"}};
+                            {"UnstructuredGrid", "PolyData"},
+                            // tamale_fuzz seeds 9 and 10: a FieldData array's tag cut short, a null dereference in VTK
+                            {"<Array type=\"String\"", "<Ar"}};
   int k = 0;
   for (const Damage& d : damages) {
     std::string bad = good;
