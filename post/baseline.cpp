@@ -35,9 +35,8 @@ Series subtract_baseline(const Series& run, const Series& baseline, double start
                      format_number(baseline.t.back()) + " s, the run " + format_number(run.t.front()) + " to " +
                      format_number(run.t.back()) + " s: run the baseline to time.end_s >= " +
                      format_number(run.t.back()));
-  const bool same_grid = std::abs(baseline.dt - run.dt) <= 1e-12 * run.dt &&
-                         std::abs(baseline.t.front() - run.t.front()) <= 1e-12 * run.dt &&
-                         baseline.t.size() >= run.t.size();
+  // The baseline on run's grid. On a grid that is the baseline's own the spline returns its samples exactly (at a knot
+  // its weights are 1 and 0), so one path serves both.
   std::vector<double> at = run.t;  // clamp the ends into the baseline's span for the spline
   for (double& v : at) v = std::clamp(v, baseline.t.front(), baseline.t.back());
 
@@ -54,10 +53,7 @@ Series subtract_baseline(const Series& run, const Series& baseline, double start
   for (const auto& name : baseline_columns()) {
     if (!run.has_column(name) || !baseline.has_column(name)) continue;
     const auto& x = run.column(name);
-    std::vector<double> b = same_grid ? std::vector<double>(baseline.column(name).begin(),
-                                                            baseline.column(name).begin() +
-                                                                static_cast<std::ptrdiff_t>(run.t.size()))
-                                      : spline_resample(baseline.t, baseline.column(name), at);
+    std::vector<double> b = spline_resample(baseline.t, baseline.column(name), at);
     if (std::abs(x.front() - b.front()) > start_tolerance_m)
       throw InputError(pair + "the runs do not start from one state: " + name + " at t = " +
                        format_number(run.t.front()) + " s is " + format_number(x.front()) + " m against the baseline's " +

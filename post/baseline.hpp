@@ -19,7 +19,7 @@ namespace tamale::post {
 const std::vector<std::string>& baseline_columns();
 
 /// `run` less `baseline` in the columns of baseline_columns() that both have, on run's time grid (baseline resampled by
-/// the natural spline where its grid differs). Metadata as run's, plus `baseline` (the baseline's history file); the
+/// the natural spline, which keeps its samples where the grids are one). Metadata as run's, plus `baseline` (the baseline's history file); the
 /// result has only those columns. InputError (naming both files) when: the baseline is no flow run, was impulsed
 /// (its `impulse_mode` is not "none"), turns at another rpm, does not cover run's time span, shares none of the
 /// columns, or does not start from run's state (the displacement columns at run's first sample differ by more than

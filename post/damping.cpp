@@ -358,22 +358,22 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
     report.modes.push_back(std::move(d));
   }
   // The third estimator, from the flow run alone: all its filtered modes enter the energy fit.
-  try {
-    report.interface_work = estimate_interface_work(flow, report.flow, options.interface_work);
-  } catch (const AnalysisError& e) {
-    report.interface_work = {};
-    report.interface_work.note = std::string("interface-work estimate failed: ") + e.what();
-    report.warnings.push_back(report.interface_work.note);
-  }
   if (const auto b = flow.metadata.find("baseline"); b != flow.metadata.end()) {
     // baseline.hpp: the energies and the interface work are quadratic in the motion, so the unimpulsed run's part of
     // them cannot be taken out of scalar histories (the cross terms of the two motions, forced in the same band, stay).
-    report.interface_work.available = false;
     report.interface_work.note = "interface-work estimate not available with a baseline: the blade's energy and the "
                                  "interface work are quadratic in the motion, so " + b->second +
                                  "'s part of them does not subtract";
     report.notes.push_back("flow response = " + flow.source.string() + " less the unimpulsed baseline " + b->second +
                            " (displacement columns; both from one relaxed state)");
+  } else {
+    try {
+      report.interface_work = estimate_interface_work(flow, report.flow, options.interface_work);
+    } catch (const AnalysisError& e) {
+      report.interface_work = {};
+      report.interface_work.note = std::string("interface-work estimate failed: ") + e.what();
+      report.warnings.push_back(report.interface_work.note);
+    }
   }
   for (const auto& w : report.interface_work.warnings) report.warnings.push_back("interface work: " + w);
   for (auto& d : report.modes)

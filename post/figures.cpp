@@ -160,7 +160,8 @@ std::vector<std::string> history_header(const fs::path& csv) {
   return {};
 }
 
-Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& options) {
+// `baseline`: FigureOptions::baseline's history, read once by write_figures (nullptr without one).
+Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& options, const Series* baseline) {
   Run run;
   run.dir = dir;
   if (!fs::exists(dir)) throw InputError("figures: run directory " + dir.string() + " does not exist");
@@ -206,9 +207,9 @@ Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& option
     }
   run.medium = medium_of(meta, run_json, dir);
   // An impulsed in-flow run less the unimpulsed baseline: the impulse's free decay alone (tamale-post damping --baseline).
-  if (!options.baseline.empty() && run.series && run.medium == Medium::flow &&
+  if (baseline && run.series && run.medium == Medium::flow &&
       (!meta.count("impulse_mode") || meta.at("impulse_mode") != "none")) {
-    run.series = subtract_baseline(*run.series, read_series(options.baseline));
+    run.series = subtract_baseline(*run.series, *baseline);
     run.less_baseline = true;
   }
   run.run_json = std::move(run_json);
@@ -604,7 +605,10 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
   if (runs.empty()) throw InputError("figures: no run directories given");
   if (options.width < 64 || options.height < 64) throw InputError("figures: size must be at least 64x64 px");
   std::vector<Run> loaded;
-  for (std::size_t i = 0; i < runs.size(); ++i) loaded.push_back(load_run(runs[i], i, options));
+  std::optional<Series> baseline;
+  if (!options.baseline.empty()) baseline = read_series(options.baseline);
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    loaded.push_back(load_run(runs[i], i, options, baseline ? &*baseline : nullptr));
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec || !fs::is_directory(out_dir))

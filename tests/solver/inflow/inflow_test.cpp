@@ -145,6 +145,21 @@ void continues_from_the_relaxed_state(const InFlowRun& r) {
   EXPECT_NE(hc.column("tip_te_normal").back(), ha.column("tip_te_normal")[hc.size() - 1]);
 }
 
+// tamale-post damping of the coarse bending pair (`extra`: more options), its one mode's JSON; null (and a test
+// failure) when tamale-post fails.
+nlohmann::json coarse_bending_damping(const std::string& vac, const std::string& flow, const std::string& extra,
+                                      const std::string& name) {
+  const std::string json = out_dir(name) + ".json";
+  const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + flow + extra +
+                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    ADD_FAILURE() << cmd;
+    return nullptr;
+  }
+  std::ifstream in(json);
+  return nlohmann::json::parse(in).at("modes").at(0);
+}
+
 void the_air_takes_energy_from_the_vibrating_blade(const InFlowRun& r) {
   SCOPED_TRACE("the_air_takes_energy_from_the_vibrating_blade");
   const auto h = tamale::post::read_series(r.dir, 20);
@@ -174,13 +189,8 @@ void the_air_takes_energy_from_the_vibrating_blade(const InFlowRun& r) {
                 " --set relax.residual_tolerance=1e-2 --set relax.tolerance=1e-4 --set impulse.force_n=1"
                 " --set time.end_s=3.5e-3"),
             0);
-  const std::string json = out_dir("damping") + ".json";
-  const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + r.dir +
-                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::ifstream in(json);
-  const auto d = nlohmann::json::parse(in);
-  const auto& m = d.at("modes").at(0);
+  const auto m = coarse_bending_damping(vac, r.dir, "", "damping");
+  ASSERT_TRUE(m.is_object());
   std::printf("coarse bending: zeta_v %.5f zeta_tot %.5f; zeta_a: paper's method %.5f, pencil %.5f, interface work %.5f\n",
               m.at("zeta_vacuum").get<double>(), m.at("zeta_flow").get<double>(), m.at("zeta_aero").get<double>(),
               number(m, "zeta_aero_alt"), number(m, "zeta_aero_interface_work"));
@@ -212,13 +222,8 @@ void a_baseline_takes_out_the_passages_own_motion(const InFlowRun& r) {
   std::printf("tip LE motion over 0.5 ms: impulsed %.3e m, baseline %.3e m\n", moved_f, moved_b);
   EXPECT_GT(moved_b, 0.0);              // the passage does drive the blade
   EXPECT_LT(moved_b, 0.1 * moved_f);    // much less than the 1 N impulse does (measured: 3 %)
-  const std::string vac = out_dir("vacuum_impulse"), json = out_dir("damping_baseline") + ".json";
-  const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + r.dir + " --baseline " + b +
-                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-  std::ifstream in(json);
-  const auto d = nlohmann::json::parse(in);
-  const auto& m = d.at("modes").at(0);
+  const auto m = coarse_bending_damping(out_dir("vacuum_impulse"), r.dir, " --baseline " + b, "damping_baseline");
+  ASSERT_TRUE(m.is_object());
   std::printf("coarse bending less the baseline: zeta_a: paper's method %.5f, pencil %.5f\n",
               m.at("zeta_aero").get<double>(), number(m, "zeta_aero_alt"));
   EXPECT_GT(m.at("zeta_aero").get<double>(), 0.0);
