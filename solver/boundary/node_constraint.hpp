@@ -37,6 +37,13 @@ class NodeConstraint {
   /// The nodes of the other medium that this constraint ties to the solid (the slide surface's slaves; nullptr: none
   /// named). Structural subcycling moves them on the solid's substeps (lagrange/subcycle.cpp).
   virtual const std::vector<Index>* tied_nodes() const noexcept { return nullptr; }
+  /// Structural subcycling: the tied nodes' normal gap velocity at the start of an air step (what the ALE remap left)
+  /// closed on the tied nodes alone, the reactions on the solid's nodes added to (rx, ry, rz) [N s] and the work on the
+  /// tied nodes to `work`; false if it cannot be met. Constraints that tie no node have nothing to close.
+  virtual bool close_tied_gaps(ConstraintStep&, double*, double*, double*, double& work) {
+    work = 0.0;
+    return true;
+  }
   /// Restart: the constraint's evolving state packed into one array (nullptr: none), and its unpacking after a load.
   virtual std::vector<double>* restart_state() { return nullptr; }
   virtual void restart_loaded() {}

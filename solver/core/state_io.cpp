@@ -25,6 +25,19 @@ void expect_name(std::istream& in, const std::string& expected) {
   if (name != expected) throw InputError("restart state: expected field '" + expected + "', found '" + name + "'");
 }
 
+std::string peek_name(std::istream& in) {
+  const std::streampos here = in.tellg();
+  std::uint32_t n = 0;
+  std::string name;
+  if (in.read(reinterpret_cast<char*>(&n), sizeof n) && n <= 256) {
+    name.assign(n, '\0');
+    if (!in.read(name.data(), n)) name.clear();
+  }
+  in.clear();
+  in.seekg(here);
+  return name;
+}
+
 }  // namespace state_io
 
 }  // namespace tamale

@@ -20,6 +20,8 @@ namespace state_io {
 void put_name(std::ostream& out, const std::string& name);
 /// Reads a name and throws InputError unless it is `expected`.
 void expect_name(std::istream& in, const std::string& expected);
+/// The name of the next field, the stream left where it was ("" at the end of the stream or before garbage).
+std::string peek_name(std::istream& in);
 void read_bytes(std::istream& in, void* data, std::size_t bytes, const std::string& what);
 
 template <class T>

@@ -2,6 +2,7 @@
 // constraint impulses, and the projection back onto the moved surface (slide_surface.hpp).
 #include "solver/fsi/slide_surface.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
@@ -140,6 +141,33 @@ struct SlideSurface::Impl {
           s.ny[l] /= len;
           s.nz[l] /= len;
         }
+      }
+    }
+  }
+
+  // Rows at positions (x, y, z): normal n_r (the master surface's nodal normals interpolated at the point), and in
+  // node_rows the coefficients +1 on the slave and −φ_j on the face's corners.
+  void build_rows(const double* x, const double* y, const double* z) {
+    compute_normals(x, y, z);
+    for (auto& list : node_rows) list.clear();
+    for (std::size_t r = 0; r < point.size(); ++r) {
+      const SlidePoint& p = point[r];
+      const Side& s = sides[p.side];
+      double phi[4];
+      face_weights(p.xi, p.eta, phi);
+      double n[3] = {0, 0, 0};
+      for (int j = 0; j < 4; ++j) {
+        const Index l = s.face_local[p.face][j];
+        n[0] += phi[j] * s.nx[l];
+        n[1] += phi[j] * s.ny[l];
+        n[2] += phi[j] * s.nz[l];
+      }
+      const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int d = 0; d < 3; ++d) rn[3 * r + d] = n[d] / len;
+      node_rows[row_slave_local[r]].emplace_back(r, 1.0);
+      for (int j = 0; j < 4; ++j) {
+        rphi[4 * r + j] = phi[j];
+        if (phi[j] != 0.0) node_rows[s.face_local[p.face][j]].emplace_back(r, -phi[j]);
       }
     }
   }
@@ -285,30 +313,7 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
                                   const double* v0z, double* vx, double* vy, double* vz, const MobilityFn& mobility) {
   Impl& m = *impl_;
   const std::size_t nr = m.point.size(), nl = m.nodes.size();
-  m.compute_normals(x, y, z);
-  for (auto& list : m.node_rows) list.clear();
-  // Rows: normal n_r (the master surface's nodal normals interpolated at the point), coefficients +1 on the slave and
-  // −φ_j on the face's corners.
-  for (std::size_t r = 0; r < nr; ++r) {
-    const SlidePoint& p = m.point[r];
-    const Impl::Side& s = m.sides[p.side];
-    double phi[4];
-    face_weights(p.xi, p.eta, phi);
-    double n[3] = {0, 0, 0};
-    for (int j = 0; j < 4; ++j) {
-      const Index l = s.face_local[p.face][j];
-      n[0] += phi[j] * s.nx[l];
-      n[1] += phi[j] * s.ny[l];
-      n[2] += phi[j] * s.nz[l];
-    }
-    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    for (int d = 0; d < 3; ++d) m.rn[3 * r + d] = n[d] / len;
-    m.node_rows[m.row_slave_local[r]].emplace_back(r, 1.0);
-    for (int j = 0; j < 4; ++j) {
-      m.rphi[4 * r + j] = phi[j];
-      if (phi[j] != 0.0) m.node_rows[s.face_local[p.face][j]].emplace_back(r, -phi[j]);
-    }
-  }
+  m.build_rows(x, y, z);
   // Mobility of every node, the gap velocity of every row.
   for (std::size_t l = 0; l < nl; ++l) {
     double bl[9];
@@ -397,6 +402,73 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
       m.work_slave += w;
     }
     for (int d = 0; d < 3; ++d) m.impulse_sum[d] += p[d];
+  }
+  return true;
+}
+
+bool SlideSurface::close_slave_gaps(const double* x, const double* y, const double* z, double* vx, double* vy,
+                                    double* vz, const MobilityFn& mobility, double* rx, double* ry, double* rz,
+                                    double& slave_work) {
+  Impl& m = *impl_;
+  m.build_rows(x, y, z);
+  slave_work = 0.0;
+  for (std::size_t l = 0; l < m.nodes.size(); ++l) {
+    if (m.is_master[l]) continue;
+    const auto& rows = m.node_rows[l];  // the slave's own rows (coefficient +1); at most three
+    const int k = static_cast<int>(rows.size());
+    if (k == 0) continue;
+    if (k > 3) return false;
+    const Index n = m.nodes[l];
+    double b[9];
+    mobility(n, b);
+    Eigen::Matrix3d kk = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    double bn[3][3];
+    for (int a = 0; a < k; ++a) {
+      const std::size_t r = rows[a].first;
+      const double* nr = &m.rn[3 * r];
+      // Gap velocity of row r: slave less the master point, normal to the surface.
+      double um[3] = {0, 0, 0};
+      const Impl::Side& side = m.sides[m.point[r].side];
+      for (int j = 0; j < 4; ++j) {
+        const Index mj = m.nodes[side.face_local[m.point[r].face][j]];
+        um[0] += m.rphi[4 * r + j] * vx[mj];
+        um[1] += m.rphi[4 * r + j] * vy[mj];
+        um[2] += m.rphi[4 * r + j] * vz[mj];
+      }
+      g[a] = nr[0] * (vx[n] - um[0]) + nr[1] * (vy[n] - um[1]) + nr[2] * (vz[n] - um[2]);
+      for (int d = 0; d < 3; ++d) bn[a][d] = b[3 * d] * nr[0] + b[3 * d + 1] * nr[1] + b[3 * d + 2] * nr[2];
+    }
+    for (int a = 0; a < k; ++a)
+      for (int c = 0; c < k; ++c) {
+        const double* nr = &m.rn[3 * rows[a].first];
+        kk(a, c) = nr[0] * bn[c][0] + nr[1] * bn[c][1] + nr[2] * bn[c][2];
+      }
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(kk);
+    if (!lu.isInvertible()) {
+      if (g.head(k).cwiseAbs().maxCoeff() == 0.0) continue;
+      return false;
+    }
+    const Eigen::Vector3d lam = lu.solve(-g);
+    double p[3] = {0, 0, 0};
+    for (int a = 0; a < k; ++a) {
+      const std::size_t r = rows[a].first;
+      for (int d = 0; d < 3; ++d) p[d] += lam[a] * m.rn[3 * r + d];
+      // The equal and opposite reaction on the master face's corners.
+      const Impl::Side& side = m.sides[m.point[r].side];
+      for (int j = 0; j < 4; ++j) {
+        const Index mj = m.nodes[side.face_local[m.point[r].face][j]];
+        const double w = m.rphi[4 * r + j] * lam[a];
+        rx[mj] -= w * m.rn[3 * r];
+        ry[mj] -= w * m.rn[3 * r + 1];
+        rz[mj] -= w * m.rn[3 * r + 2];
+      }
+    }
+    const double u0[3] = {vx[n], vy[n], vz[n]};
+    vx[n] += b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
+    vy[n] += b[3] * p[0] + b[4] * p[1] + b[5] * p[2];
+    vz[n] += b[6] * p[0] + b[7] * p[1] + b[8] * p[2];
+    slave_work += 0.5 * (p[0] * (u0[0] + vx[n]) + p[1] * (u0[1] + vy[n]) + p[2] * (u0[2] + vz[n]));
   }
   return true;
 }

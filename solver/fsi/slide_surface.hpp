@@ -71,6 +71,12 @@ class SlideSurface final : public NodeConstraint {
   /// the work. Returns false if the system is singular (a slave and its master both without mobility normal to it).
   bool correct_velocity(const double* x, const double* y, const double* z, const double* v0x, const double* v0y,
                         const double* v0z, double* vx, double* vy, double* vz, const MobilityFn& mobility);
+  /// The subcycled step's closure (lagrange/subcycle.cpp): every slave's normal gap velocity against masters that do
+  /// not move, closed by impulses on the slave alone (its mobility under its own constraints); the equal and opposite
+  /// reactions are added to (rx, ry, rz) at the master nodes, for the caller to deliver over the step. slave_work: the
+  /// impulses' work on the slaves, p · ½(u⁻ + u⁺) [J]. False if a slave with a gap cannot move normal to its rows.
+  bool close_slave_gaps(const double* x, const double* y, const double* z, double* vx, double* vy, double* vz,
+                        const MobilityFn& mobility, double* rx, double* ry, double* rz, double& slave_work);
   /// Position phase: every slave back onto its primary master surface at the new positions (in place), tracked across
   /// face edges; the other rows' points re-found on their surfaces.
   void project_positions(double* x, double* y, double* z);
@@ -81,6 +87,10 @@ class SlideSurface final : public NodeConstraint {
     return correct_velocity(step.cur.x.data(), step.cur.y.data(), step.cur.z.data(), step.cur.vx.data(),
                             step.cur.vy.data(), step.cur.vz.data(), step.next.vx.data(), step.next.vy.data(),
                             step.next.vz.data(), *step.mobility);
+  }
+  bool close_tied_gaps(ConstraintStep& step, double* rx, double* ry, double* rz, double& work) override {
+    return close_slave_gaps(step.cur.x.data(), step.cur.y.data(), step.cur.z.data(), step.cur.vx.data(),
+                            step.cur.vy.data(), step.cur.vz.data(), *step.mobility, rx, ry, rz, work);
   }
   void apply_position(ConstraintStep& step) override {
     project_positions(step.next.x.data(), step.next.y.data(), step.next.z.data());

@@ -143,7 +143,8 @@ class LagrangeSolver {
  private:
   /// Calls io(name, field) for every field of the restart state in file order, `Self` const for saving (solver_state.cpp).
   template <class Self, class IO>
-  static void visit_state(Self& self, IO&& io);
+  static void visit_state(Self& self, IO&& io, std::istream* reading = nullptr);
+  void start_subcycling_from_common_step();
   void advance_velocities(double dt_half, double load);
   void apply_velocity_constraints();
   void advance_positions(double dt_half, double dt, double load);
@@ -206,12 +207,15 @@ class LagrangeSolver {
   bool subcycle_ = false;
   double solid_cfl_ = 0.9;
   int last_substeps_ = 1;
+  bool after_common_step_ = true;          ///< the last step was a common one (the next first kick spans ½(Δt⁻ + h))
   double dt_sub_prev_ = 0;                 ///< the last substep Δt_s (state: the next step's first kick spans ½(Δt_s⁻ + Δt_s))
   std::vector<Index> part_nodes_;          ///< the solid's nodes and the tied nodes, ascending
   std::vector<Index> tied_;                ///< the tied (gas) nodes, ascending
   std::vector<std::uint8_t> in_part_;      ///< per node: 1 in part_nodes_
   std::vector<Index> tied_slot_;           ///< per node: its index in tied_ (−1 none)
   std::vector<Index> solid_elements_;      ///< every solid block's elements
+  std::vector<double> rfx_, rfy_, rfz_;    ///< per node: the remap gap's reaction on the solid this air step [N s]
+  double reaction_rate_ = 0.0;             ///< 1 / Σ h_kick of this air step: the reaction's force per impulse [1/s]
   SlipWalls tied_slip_;                    ///< the walls of the tied nodes only (hub nodes on the blade)
   std::vector<double> tfx_, tfy_, tfz_, thx_, thy_, thz_;  ///< tied nodes: the gas's level-n forces, held
   std::vector<double> tx0_, ty0_, tz0_;    ///< tied nodes: x^n (the gas element update reads it)

@@ -3,6 +3,7 @@
 // Both buffer levels are kept: `next` is fully rewritten by a step as the code stands, but saving it costs a few MB
 // and makes the identity independent of that detail. Remapper holds only per-step scratch.
 #include <istream>
+#include <type_traits>
 #include <ostream>
 
 #include "solver/core/state_io.hpp"
@@ -11,7 +12,7 @@
 namespace tamale {
 
 template <class Self, class IO>
-void LagrangeSolver::visit_state(Self& s, IO&& io) {
+void LagrangeSolver::visit_state(Self& s, IO&& io, std::istream* reading) {
   auto& n = s.nodes_;
   auto& e = s.elems_;
   for (auto* level : {&n.cur, &n.next}) {
@@ -74,15 +75,44 @@ void LagrangeSolver::visit_state(Self& s, IO&& io) {
   io("boundary.open_load.x", s.olx_, true);                     // the open faces' load in F^n (work accounting)
   io("boundary.open_load.y", s.oly_, true);
   io("boundary.open_load.z", s.olz_, true);
-  if (s.subcycle_) {  // issue 14: the substep the next step's first kick spans, the stable steps that size it
-    io("subcycle.dt_sub_prev", s.dt_sub_prev_, false);
-    io("subcycle.substeps", s.last_substeps_, false);
-    io("subcycle.stable_dt_solid", s.stable_dt_of_[0], false);
-    io("subcycle.stable_dt_gas", s.stable_dt_of_[1], false);
+  // Issue 14: the substep the next step's first kick spans, the stable steps that size it; a subcycled solver writes
+  // them. A common-step state may be continued subcycled (a study's relaxed.bin comes from the relaxation, which takes
+  // the common step); a subcycled state not with the common step: its solid velocities are staggered on the substep.
+  const bool present = reading ? state_io::peek_name(*reading) == "subcycle.dt_sub_prev" : s.subcycle_;
+  if (present && reading && !s.subcycle_)
+    throw InputError("restart state: written by a subcycled run (time.subcycle = true); its solid velocities lie on "
+                     "the substep, which the common step cannot continue: continue it with time.subcycle = true");
+  if (present) {
+    double dt_sub_prev = s.dt_sub_prev_, dt_solid = s.stable_dt_of_[0], dt_gas = s.stable_dt_of_[1];
+    int substeps = s.last_substeps_;
+    io("subcycle.dt_sub_prev", dt_sub_prev, false);
+    io("subcycle.substeps", substeps, false);
+    io("subcycle.stable_dt_solid", dt_solid, false);
+    io("subcycle.stable_dt_gas", dt_gas, false);
+    if constexpr (!std::is_const_v<Self>) {
+      s.dt_sub_prev_ = dt_sub_prev;
+      s.last_substeps_ = substeps;
+      s.stable_dt_of_[0] = dt_solid;
+      s.stable_dt_of_[1] = dt_gas;
+      s.after_common_step_ = false;
+    }
+  } else if constexpr (!std::is_const_v<Self>) {
+    if (reading && s.subcycle_) s.start_subcycling_from_common_step();
   }
   for (std::size_t k = 0; k < s.constraints_.size(); ++k)       // the slide surface's tracked points
     if (std::vector<double>* c = s.constraints_[k]->restart_state())
       io("constraint." + std::to_string(k) + "." + std::string(s.constraints_[k]->name()), *c, true);
+}
+
+// A common-step state continued subcycled: the solid's last step was the common one (the first kick spans
+// ½(Δt⁻ + h)), the stable step of each medium from the saved per-element limits.
+void LagrangeSolver::start_subcycling_from_common_step() {
+  dt_sub_prev_ = 0.0;
+  after_common_step_ = true;
+  last_substeps_ = 1;
+  const double saved = stable_dt_;
+  reduce_dt_limits();
+  stable_dt_ = saved;
 }
 
 void LagrangeSolver::save_state(std::ostream& out) const {
@@ -105,7 +135,7 @@ void LagrangeSolver::load_state(std::istream& in) {
       state_io::get(in, name, field, resizable);
     else
       state_io::get<T>(in, name, field);
-  });
+  }, &in);
   for (const auto& c : constraints_) c->restart_loaded();
 }
 

@@ -8,11 +8,14 @@
 //
 //  - Partition S: every solid node and the nodes the constraints tie to the solid (the slide surface's slaves, the air
 //    nodes on the blade). Partition G: every other (air) node.
+//  - Step 0: the slaves' normal gap velocity against the blade (what the last ALE remap left) closed on the slaves
+//    alone; its reaction R on the blade's nodes is delivered as the force R / Σ_k h_k over the substeps below.
 //  - One air step Δt_g = Δt^n, Δt^{n−1/2} given by the caller: G takes eq. (16)-(17) with its level-n forces, its
 //    boundary constraints and eq. (18) once, exactly as in the single step.
 //  - S takes n = ceil(Δt_g / (CFL_s · Δt_s,stable)) equal substeps h = Δt_g / n. Substep k kicks over
-//    h_k = ½(h⁻ + h) (k = 0; h⁻ the previous air step's substep, 0 at a start: a half kick) or h (k > 0):
-//      eq. (16)  M' a_k = F_solid(x_k) + H_solid + w_k f_impulse + centripetal (eq. 13)         (solid nodes)
+//    h_k = ½(h⁻ + h) (k = 0; h⁻ the previous air step's substep, the common step after a common-step phase or
+//    restart state, 0 at a start: a half kick) or h (k > 0):
+//      eq. (16)  M' a_k = F_solid(x_k) + H_solid + w_k f_impulse + R / Σh + centripetal (eq. 13) (solid nodes)
 //                M' a_k = F_air^n + centripetal                                                (tied nodes)
 //      eq. (17)  u_{k+1/2} = u_{k−1/2} + h_k a_k, Coriolis time-centred; clamp; slip walls of the tied nodes
 //      eq. (19)  the slide surface's exact normal impulses K λ = −g between slaves and masters, every substep
@@ -39,11 +42,18 @@
 // What it does not keep: the held force lags the interface motion by about ½Δt_g (first order in the air's step);
 // the error is of relative size ω Δt_g · (added mass / blade mass), far below the air's damping for blade modes
 // (ω Δt_g ~ 1e-3); measured against the single step on the column and the passage (tests/solver/fsi/subcycle_test.cpp).
-// In through-flow the air's ALE step (relaxation back to the reference, remap) now comes once per air step: the normal
-// velocity it leaves at the slaves is closed on the next first substep, a slide loss that grows with the air step
-// (coarse passage, 1 ms: 0.52 J against 0.002 J with the single step; it stays in the energy account). Closing it on
-// the air's side alone instead (the blade held) was tried and moved the blade's tip response further from the single
-// step (3-34 % against 2 %), so the exchange of the single step is kept.
+// In through-flow the air's ALE step (relaxation back to the reference, remap) now comes once per air step, and the
+// normal velocity it leaves at the slaves (the air's momentum the remap moved onto them) is larger. It is closed at the
+// start of the next air step on the slaves alone, and the blade takes the equal and opposite reaction spread evenly
+// over that step's kicks (step 0 below): normal momentum is exchanged exactly over the air step without striking the
+// blade once per air step. Struck on the first substep (as built first), the blade's high modes rang: on the coarse
+// passage, 2 ms without impulse from the relaxed state, its hourglass work was 26 times the common step's and the
+// interface work drifted by 3.8e-3 J; spread, 2.0 times and 4.0e-4 J (common step: 1.2e-4 J). Throwing the reaction
+// away instead (closing on the air's side alone) was tried and moved the tip response 3-34 % from the single step.
+// Left: the slide loss itself (the kinetic energy the closing takes out of the air), 90 % of it at the slaves on the
+// blade's trailing-edge corner line, where the averaged normal lies across the flow leaving the blade. It grows with
+// the air step (coarse passage: 385 W subcycled, 61 W for the held blade on the air's own step, 1.3 W on the common
+// step) and moves the subcycled passage's pressure ratio by +0.8 % and the blade's steady tip deflection by +1.5 %.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -84,6 +94,7 @@ void LagrangeSolver::set_subcycling(bool on, double solid_cfl) {
   subcycle_ = false;
   last_substeps_ = 1;
   dt_sub_prev_ = 0.0;
+  after_common_step_ = true;  // what came before (nothing at a start, or a common-step phase) took the common step
   if (!on || !has_medium_[0] || !has_medium_[1] || !remapper_) return;  // one medium: nothing to subcycle
   if (!(solid_cfl > 0.0)) throw InputError("subcycling: the solid's CFL factor must be positive");
   const Index nn = nodes_.size();
@@ -139,6 +150,7 @@ void LagrangeSolver::set_subcycling(bool on, double solid_cfl) {
   const std::size_t np = part_nodes_.size();
   for (auto* v : {&bkx_, &bky_, &bkz_, &bkvx_, &bkvy_, &bkvz_}) v->assign(np, 0.0);
   bk_elems_.assign(20 * solid_elements_.size(), 0.0);
+  for (auto* v : {&rfx_, &rfy_, &rfz_}) v->assign(nn, 0.0);
   solid_cfl_ = solid_cfl;
   subcycle_ = true;
 }
@@ -200,9 +212,9 @@ bool LagrangeSolver::solid_substep(double h_kick, double h, double load, const E
   auto force = [&](Index i, double (&f)[3]) noexcept {
     const Index t = slot[i];
     if (t < 0) {
-      f[0] = n.fx[i] + n.hx[i] + load * n.ex[i];
-      f[1] = n.fy[i] + n.hy[i] + load * n.ey[i];
-      f[2] = n.fz[i] + n.hz[i] + load * n.ez[i];
+      f[0] = n.fx[i] + n.hx[i] + load * n.ex[i] + reaction_rate_ * rfx_[i];
+      f[1] = n.fy[i] + n.hy[i] + load * n.ey[i] + reaction_rate_ * rfy_[i];
+      f[2] = n.fz[i] + n.hz[i] + load * n.ez[i] + reaction_rate_ * rfz_[i];
     } else {
       f[0] = tfx_[t] + thx_[t];
       f[1] = tfy_[t] + thy_[t];
@@ -261,6 +273,7 @@ bool LagrangeSolver::solid_substep(double h_kick, double h, double load, const E
       acc[1] += h_kick * (n.fx[i] * mx + n.fy[i] * my + n.fz[i] * mz);
       acc[2] += h_kick * (n.hx[i] * mx + n.hy[i] * my + n.hz[i] * mz);
       acc[3] += h_kick * load * (n.ex[i] * mx + n.ey[i] * my + n.ez[i] * mz);
+      acc[5] += h_kick * reaction_rate_ * (rfx_[i] * mx + rfy_[i] * my + rfz_[i] * mz);
       n.fx[i] = n.fy[i] = n.fz[i] = 0.0;
       n.hx[i] = n.hy[i] = n.hz[i] = 0.0;
     } else {
@@ -282,6 +295,7 @@ bool LagrangeSolver::solid_substep(double h_kick, double h, double load, const E
     sw.hourglass += w[6 * m + 2];
     sw.external += w[6 * m + 3];
     sw.body += w[6 * m + 4];
+    sw.constraint += w[6 * m + 5];  // the remap gap's reaction on the solid (advance_subcycled, step 0)
     for (const auto& c : constraints_) sw.constraint += c->last_work(static_cast<Medium>(m));
   }
   // Position constraints: tied nodes on the hub cylinder, then every slave back onto the moved blade.
@@ -328,7 +342,9 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     ns = static_cast<int>(std::min(std::ceil(dt / limit), 1e6));
   const double h = dt / ns;
   const double dt_prev = 2.0 * dt_half - dt;  // the caller's previous air step (0: a start, the half kick)
-  const double h_prev = dt_prev > 1e-9 * dt ? (dt_sub_prev_ > 0.0 ? dt_sub_prev_ : dt_prev / ns) : 0.0;
+  // The solid's previous step: the last substep, or after a common step (a relaxation, a common-step restart state)
+  // that step itself; 0 at a start (the half kick).
+  const double h_prev = dt_prev > 1e-9 * dt ? (after_common_step_ ? dt_prev : dt_sub_prev_) : 0.0;
   const double h_first = 0.5 * (h_prev + h);
   const Index np = static_cast<Index>(part_nodes_.size());
   const std::size_t nt = tied_.size();
@@ -374,6 +390,30 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     return false;
   };
 
+  // 0. The normal gap velocity the last air step's ALE remap left between the tied nodes and the solid, closed on the
+  //    tied nodes alone (the solid held): the air's momentum normal to the surface, which the remap moved onto the
+  //    tied nodes, is taken off them at once. The solid takes the equal and opposite reaction as a force spread
+  //    evenly over this air step's kicks (rate 1/Σ h_kick), so that normal momentum is exchanged exactly over the step
+  //    but the solid is not struck once per air step: a blow on the first substep, an impulse every 3-40 solid steps,
+  //    rang the blade's high modes (their kinetic energy 100 times the common step's on the coarse passage) and moved
+  //    the passage's pressure ratio by 1 %.
+  double gap_work = 0.0;
+  for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
+  {
+    dt_half_ = 0.0;  // an impulse: no Coriolis coupling in the mobility
+    ConstraintStep step{n.cur, n.next, nodes_, omega_, 0.0, 0.0, &mobility_};
+    for (const auto& c : constraints_) {
+      double w = 0.0;
+      if (!c->close_tied_gaps(step, rfx_.data(), rfy_.data(), rfz_.data(), w)) {
+        failed_constraint_ = c.get();
+        return fail();
+      }
+      gap_work += w;
+    }
+    dt_half_ = dt_half;
+  }
+  reaction_rate_ = 1.0 / (h_first + (ns - 1) * h);
+
   // 1. Partition G over the air step: eqs. (16)-(17) (the whole model's kick: S's velocities are rewritten by its
   //    substeps), the clamp and the gas boundaries, eq. (18) on G.
   dt_half_ = dt_half;
@@ -388,6 +428,7 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     tux_[t] = tuy_[t] = tuz_[t] = 0.0;
   }
   advance_gas_positions(dt_half, dt, load);
+  work_of_[1].constraint += gap_work;
   const double ke_gas_g = work_of_[1].kinetic;
 
   // 2. Partition S: ns substeps. The solid elements alternate between the two levels and end in `next`.
@@ -408,6 +449,7 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
   }
   last_substeps_ = ns;
   dt_sub_prev_ = h;
+  after_common_step_ = false;
   dt_half_ = dt_half;
   work_of_[0].kinetic = ke[0];
   work_of_[1].kinetic = ke_gas_g + ke[1];

@@ -133,13 +133,22 @@ TEST(Subcycling, RotatingPassageIsBitIdenticalForOneAndTwoThreadsAndRestartsBitE
       run(kPassage, "rest", common + " --threads 1 --set time.end_s=5e-5 --restart " + first + "/restart.bin");
   EXPECT_EQ(slurp(whole + "/fields/final.vtu"), slurp(rest + "/fields/final.vtu"));
   EXPECT_EQ(slurp(whole + "/restart.bin"), slurp(rest + "/restart.bin"));
-  // A restart state of one scheme is refused by the other (its fields differ), as bad input.
+  // A subcycled state is refused by the common step (its solid velocities lie on the substep), as bad input...
   std::string refused;
   EXPECT_EQ(run_status(kPassage, "refused",
                        common + " --threads 1 --set time.end_s=5e-5 --set time.subcycle=false --restart " + first +
                            "/restart.bin",
                        refused),
             2);
+  // ...but a common-step state is continued subcycled (a study's relaxed.bin comes from the common-step relaxation),
+  // its energy balance still closed.
+  const std::string single =
+      run(kPassage, "single", common + " --threads 1 --set time.end_s=2.5e-5 --set time.subcycle=false");
+  const std::string switched =
+      run(kPassage, "switched", common + " --threads 1 --set time.end_s=5e-5 --restart " + single + "/restart.bin");
+  const nlohmann::json c = coupled_json(switched);
+  EXPECT_GT(c["substeps"].get<int>(), 3);
+  EXPECT_LT(std::fabs(c["energy_J"]["balance"].get<double>()), 1e-12 * c["energy_J"]["advected_in"].get<double>() + 1e-12);
 }
 
 TEST(Subcycling, BadValueIsAnInputErrorNamingTheKey) {
