@@ -172,6 +172,23 @@ struct SlideSurface::Impl {
     }
   }
 
+  // The gap velocity of every row, g_r = Σ_nodes c_r n_r · u (slave less the master point, normal to the surface).
+  void gap_velocities(const double* vx, const double* vy, const double* vz) {
+    std::fill(g.begin(), g.end(), 0.0);
+    for (std::size_t l = 0; l < nodes.size(); ++l) {
+      const Index n = nodes[l];
+      for (const auto& [r, c] : node_rows[l])
+        g[r] += c * (rn[3 * r] * vx[n] + rn[3 * r + 1] * vy[n] + rn[3 * r + 2] * vz[n]);
+    }
+  }
+
+  // The impulse on local node l from the rows' λ: p = Σ_r c_rl λ_r n_r.
+  void impulse(std::size_t l, double (&p)[3]) const {
+    p[0] = p[1] = p[2] = 0.0;
+    for (const auto& [r, c] : node_rows[l])
+      for (int d = 0; d < 3; ++d) p[d] += c * lambda[r] * rn[3 * r + d];
+  }
+
   // The point of side s nearest to q, starting on face f and stepping across edges while that gets closer.
   void track(const Side& s, SlidePoint& p, const double (&q)[3], const double* x, const double* y, const double* z) const {
     double xi = p.xi, eta = p.eta;
@@ -320,12 +337,7 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
     mobility(m.nodes[l], bl);
     std::copy(bl, bl + 9, m.b.begin() + 9 * l);
   }
-  std::fill(m.g.begin(), m.g.end(), 0.0);
-  for (std::size_t l = 0; l < nl; ++l) {
-    const Index n = m.nodes[l];
-    for (const auto& [r, c] : m.node_rows[l])
-      m.g[r] += c * (m.rn[3 * r] * vx[n] + m.rn[3 * r + 1] * vy[n] + m.rn[3 * r + 2] * vz[n]);
-  }
+  m.gap_velocities(vx, vy, vz);
   // K = C B Cᵀ, K_rt = Σ_nodes c_r c_t n_rᵀ B n_t.
   m.triplets.clear();
   bool diagonal = true;
@@ -383,9 +395,8 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
   m.work_master = m.work_slave = m.impulse_norm = 0.0;
   m.impulse_sum = {0, 0, 0};
   for (std::size_t l = 0; l < nl; ++l) {
-    double p[3] = {0, 0, 0};
-    for (const auto& [r, c] : m.node_rows[l])
-      for (int d = 0; d < 3; ++d) p[d] += c * m.lambda[r] * m.rn[3 * r + d];
+    double p[3];
+    m.impulse(l, p);
     const Index n = m.nodes[l];
     const double* bl = &m.b[9 * l];
     vx[n] += bl[0] * p[0] + bl[1] * p[1] + bl[2] * p[2];
@@ -411,59 +422,52 @@ bool SlideSurface::close_slave_gaps(const double* x, const double* y, const doub
                                     double& slave_work) {
   Impl& m = *impl_;
   m.build_rows(x, y, z);
-  slave_work = 0.0;
+  m.gap_velocities(vx, vy, vz);
+  // With the masters held, K is block-diagonal: each slave's own rows (at most three) solved with its mobility alone.
+  std::fill(m.lambda.begin(), m.lambda.end(), 0.0);
   for (std::size_t l = 0; l < m.nodes.size(); ++l) {
     if (m.is_master[l]) continue;
-    const auto& rows = m.node_rows[l];  // the slave's own rows (coefficient +1); at most three
+    double bl[9];
+    mobility(m.nodes[l], bl);
+    std::copy(bl, bl + 9, m.b.begin() + 9 * l);
+    const double* b = bl;
+    const auto& rows = m.node_rows[l];  // the slave's own rows (coefficient +1)
     const int k = static_cast<int>(rows.size());
     if (k == 0) continue;
     if (k > 3) return false;
-    const Index n = m.nodes[l];
-    double b[9];
-    mobility(n, b);
     Eigen::Matrix3d kk = Eigen::Matrix3d::Identity();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    double bn[3][3];
     for (int a = 0; a < k; ++a) {
-      const std::size_t r = rows[a].first;
-      const double* nr = &m.rn[3 * r];
-      // Gap velocity of row r: slave less the master point, normal to the surface.
-      double um[3] = {0, 0, 0};
-      const Impl::Side& side = m.sides[m.point[r].side];
-      for (int j = 0; j < 4; ++j) {
-        const Index mj = m.nodes[side.face_local[m.point[r].face][j]];
-        um[0] += m.rphi[4 * r + j] * vx[mj];
-        um[1] += m.rphi[4 * r + j] * vy[mj];
-        um[2] += m.rphi[4 * r + j] * vz[mj];
-      }
-      g[a] = nr[0] * (vx[n] - um[0]) + nr[1] * (vy[n] - um[1]) + nr[2] * (vz[n] - um[2]);
-      for (int d = 0; d < 3; ++d) bn[a][d] = b[3 * d] * nr[0] + b[3 * d + 1] * nr[1] + b[3 * d + 2] * nr[2];
-    }
-    for (int a = 0; a < k; ++a)
+      const double* na = &m.rn[3 * rows[a].first];
+      g[a] = m.g[rows[a].first];
       for (int c = 0; c < k; ++c) {
-        const double* nr = &m.rn[3 * rows[a].first];
-        kk(a, c) = nr[0] * bn[c][0] + nr[1] * bn[c][1] + nr[2] * bn[c][2];
+        const double* nc = &m.rn[3 * rows[c].first];
+        double bn[3];
+        for (int d = 0; d < 3; ++d) bn[d] = b[3 * d] * nc[0] + b[3 * d + 1] * nc[1] + b[3 * d + 2] * nc[2];
+        kk(a, c) = na[0] * bn[0] + na[1] * bn[1] + na[2] * bn[2];
       }
+    }
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(kk);
     if (!lu.isInvertible()) {
       if (g.head(k).cwiseAbs().maxCoeff() == 0.0) continue;
       return false;
     }
     const Eigen::Vector3d lam = lu.solve(-g);
-    double p[3] = {0, 0, 0};
-    for (int a = 0; a < k; ++a) {
-      const std::size_t r = rows[a].first;
-      for (int d = 0; d < 3; ++d) p[d] += lam[a] * m.rn[3 * r + d];
-      // The equal and opposite reaction on the master face's corners.
-      const Impl::Side& side = m.sides[m.point[r].side];
-      for (int j = 0; j < 4; ++j) {
-        const Index mj = m.nodes[side.face_local[m.point[r].face][j]];
-        const double w = m.rphi[4 * r + j] * lam[a];
-        rx[mj] -= w * m.rn[3 * r];
-        ry[mj] -= w * m.rn[3 * r + 1];
-        rz[mj] -= w * m.rn[3 * r + 2];
-      }
+    for (int a = 0; a < k; ++a) m.lambda[rows[a].first] = lam[a];
+  }
+  // The impulses: the slaves' velocities change, the masters' reactions are handed back.
+  slave_work = 0.0;
+  for (std::size_t l = 0; l < m.nodes.size(); ++l) {
+    double p[3];
+    m.impulse(l, p);
+    const Index n = m.nodes[l];
+    if (m.is_master[l]) {
+      rx[n] += p[0];
+      ry[n] += p[1];
+      rz[n] += p[2];
+      continue;
     }
+    const double* b = &m.b[9 * l];
     const double u0[3] = {vx[n], vy[n], vz[n]};
     vx[n] += b[0] * p[0] + b[1] * p[1] + b[2] * p[2];
     vy[n] += b[3] * p[0] + b[4] * p[1] + b[5] * p[2];

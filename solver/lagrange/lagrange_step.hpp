@@ -207,8 +207,7 @@ class LagrangeSolver {
   bool subcycle_ = false;
   double solid_cfl_ = 0.9;
   int last_substeps_ = 1;
-  bool after_common_step_ = true;          ///< the last step was a common one (the next first kick spans ½(Δt⁻ + h))
-  double dt_sub_prev_ = 0;                 ///< the last substep Δt_s (state: the next step's first kick spans ½(Δt_s⁻ + Δt_s))
+  double dt_sub_prev_ = 0;                 ///< the last substep Δt_s, 0 before the first (state: the next step's first kick spans ½(Δt_s⁻ + Δt_s), or ½(Δt⁻ + Δt_s) after a common step)
   std::vector<Index> part_nodes_;          ///< the solid's nodes and the tied nodes, ascending
   std::vector<Index> tied_;                ///< the tied (gas) nodes, ascending
   std::vector<std::uint8_t> in_part_;      ///< per node: 1 in part_nodes_

@@ -94,7 +94,6 @@ void LagrangeSolver::visit_state(Self& s, IO&& io, std::istream* reading) {
       s.last_substeps_ = substeps;
       s.stable_dt_of_[0] = dt_solid;
       s.stable_dt_of_[1] = dt_gas;
-      s.after_common_step_ = false;
     }
   } else if constexpr (!std::is_const_v<Self>) {
     if (reading && s.subcycle_) s.start_subcycling_from_common_step();
@@ -108,7 +107,6 @@ void LagrangeSolver::visit_state(Self& s, IO&& io, std::istream* reading) {
 // ½(Δt⁻ + h)), the stable step of each medium from the saved per-element limits.
 void LagrangeSolver::start_subcycling_from_common_step() {
   dt_sub_prev_ = 0.0;
-  after_common_step_ = true;
   last_substeps_ = 1;
   const double saved = stable_dt_;
   reduce_dt_limits();

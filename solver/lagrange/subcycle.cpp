@@ -94,7 +94,6 @@ void LagrangeSolver::set_subcycling(bool on, double solid_cfl) {
   subcycle_ = false;
   last_substeps_ = 1;
   dt_sub_prev_ = 0.0;
-  after_common_step_ = true;  // what came before (nothing at a start, or a common-step phase) took the common step
   if (!on || !has_medium_[0] || !has_medium_[1] || !remapper_) return;  // one medium: nothing to subcycle
   if (!(solid_cfl > 0.0)) throw InputError("subcycling: the solid's CFL factor must be positive");
   const Index nn = nodes_.size();
@@ -342,9 +341,9 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     ns = static_cast<int>(std::min(std::ceil(dt / limit), 1e6));
   const double h = dt / ns;
   const double dt_prev = 2.0 * dt_half - dt;  // the caller's previous air step (0: a start, the half kick)
-  // The solid's previous step: the last substep, or after a common step (a relaxation, a common-step restart state)
-  // that step itself; 0 at a start (the half kick).
-  const double h_prev = dt_prev > 1e-9 * dt ? (after_common_step_ ? dt_prev : dt_sub_prev_) : 0.0;
+  // The solid's previous step: the last substep, or, with none yet (dt_sub_prev_ 0: after a common-step phase or a
+  // common-step restart state), that common step itself; 0 at a start (the half kick).
+  const double h_prev = dt_prev > 1e-9 * dt ? (dt_sub_prev_ > 0.0 ? dt_sub_prev_ : dt_prev) : 0.0;
   const double h_first = 0.5 * (h_prev + h);
   const Index np = static_cast<Index>(part_nodes_.size());
   const std::size_t nt = tied_.size();
@@ -410,7 +409,6 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
       }
       gap_work += w;
     }
-    dt_half_ = dt_half;
   }
   reaction_rate_ = 1.0 / (h_first + (ns - 1) * h);
 
@@ -449,7 +447,6 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
   }
   last_substeps_ = ns;
   dt_sub_prev_ = h;
-  after_common_step_ = false;
   dt_half_ = dt_half;
   work_of_[0].kinetic = ke[0];
   work_of_[1].kinetic = ke_gas_g + ke[1];
