@@ -27,9 +27,10 @@ Series subtract_baseline(const Series& run, const Series& baseline, double start
     throw InputError(pair + "the runs turn at " + run.metadata.at("rpm") + " and " + baseline.metadata.at("rpm") +
                      " rpm");
   // Both runs sample at the first step end at or after each multiple of the interval, so their grids agree to a
-  // fraction of a sample, and a grid rebuilt from the median step (series.hpp) may end a fraction of a sample short:
-  // half a sample of slack at the ends (the spline below is clamped into the baseline's span there).
-  const double slack = 0.5 * std::max(run.dt, baseline.dt);
+  // fraction of a sample, and a grid rebuilt from the median step (series.hpp) may end up to a sample short (a run
+  // continued from restart.bin resumes on its own grid: seen 0.54 of a sample): one sample of slack at the ends (the
+  // spline below is clamped into the baseline's span there, outside every fit window).
+  const double slack = std::max(run.dt, baseline.dt);
   if (baseline.t.front() > run.t.front() + slack || baseline.t.back() < run.t.back() - slack)
     throw InputError(pair + "the baseline spans " + format_number(baseline.t.front()) + " to " +
                      format_number(baseline.t.back()) + " s, the run " + format_number(run.t.front()) + " to " +

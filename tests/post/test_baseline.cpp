@@ -137,5 +137,15 @@ TEST(Baseline, RefusesABaselineThatIsNotTheRunsUnimpulsedTwin) {
   short_run.t.resize(short_run.t.size() / 2);
   short_run.columns[0].resize(short_run.t.size());
   expect_refused(short_run, "time.end_s >=");
+  auto two_short = baseline_run();  // two samples short: refused
+  two_short.t.resize(two_short.t.size() - 2);
+  two_short.columns[0].resize(two_short.t.size());
+  expect_refused(two_short, "time.end_s >=");
+  // A baseline whose grid ends 0.54 of a sample early (as a run continued from restart.bin resumed on its own grid
+  // did) is the run's twin: accepted.
+  auto offset = baseline_run();
+  for (double& t : offset.t) t -= 0.54 * offset.dt;
+  offset.t.front() = 0.0;
+  EXPECT_NO_THROW((void)subtract_baseline(flow_run(), offset));
   expect_refused(baseline_run(2e-6, 1e-6), "do not start from one state");  // another relaxed state: 1 um apart
 }
