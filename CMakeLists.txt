@@ -22,6 +22,9 @@ add_library(tamale::warnings ALIAS tamale_warnings)
 
 add_library(tamale_options INTERFACE)
 target_compile_features(tamale_options INTERFACE cxx_std_20)
+# No fused multiply-add contraction: the scalar and the vectorised kernels (solver/lagrange/simd_pack.hpp) round
+# alike, so results do not depend on the instruction set. (The portable x86-64 build has no FMA to contract.)
+target_compile_options(tamale_options INTERFACE -ffp-contract=off)
 if(TAMALE_NATIVE)
   target_compile_options(tamale_options INTERFACE -O3 -march=native)
 endif()

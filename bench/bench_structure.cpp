@@ -2,7 +2,8 @@
 // (the size of the speed goal) and on the reference blade, and the box's resident memory per element (VmRSS growth
 // while the mesh is generated and the solver built and stepped: every array the step touches). Prints a table;
 // --json FILE writes {"structure": {"elements": N, "ns_per_element_step": {"1": x, "2": y},
-// "bytes_per_element": {"mesh": m, "solver": s}}, "blade": {...}, "omp": {...}}.
+// "bytes_per_element": {"mesh": m, "solver": s}, "ns_per_element_step_scalar_kernel": {...}}, "blade": {...},
+// "omp": {...}, "simd": isa}. TAMALE_SIMD chooses the kernels' instruction set (lagrange/simd_dispatch.hpp).
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -17,6 +18,7 @@
 #include "bench/bench_support.hpp"
 #include "solver/core/omp_runtime.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
+#include "solver/lagrange/simd_dispatch.hpp"
 #include "solver/mesh/generators.hpp"
 
 using namespace tamale;
@@ -89,6 +91,22 @@ int main(int argc, char** argv) {
   const double vs = ns_per_element_step(box, 1, steps, HourglassKind::Stiffness);
   out["structure"]["ns_per_element_step_stiffness_1"] = vs;
   std::printf("| structure | %d | stiffness | 1 | %.1f |\n", box.num_elements(), vs);
+  const double va = ns_per_element_step(box, 1, steps, HourglassKind::AssumedStrain);
+  out["structure"]["ns_per_element_step_assumed_strain_1"] = va;
+  std::printf("| structure | %d | assumed_strain | 1 | %.1f |\n", box.num_elements(), va);
+  // The same step with the scalar element kernel, side by side (issue 14: what the vectorised kernels buy).
+  const SimdIsa isa = active_simd_isa();
+  out["simd"] = simd_isa_name(isa);
+  if (isa != SimdIsa::Scalar) {
+    set_simd_isa(SimdIsa::Scalar);
+    for (int th = 1; th <= 2; ++th) {
+      const double v = ns_per_element_step(box, th, steps, HourglassKind::Viscous);
+      out["structure"]["ns_per_element_step_scalar_kernel"][std::to_string(th)] = v;
+      std::printf("| structure, scalar kernel | %d | viscous | %d | %.1f |\n", box.num_elements(), th, v);
+    }
+    set_simd_isa(isa);
+  }
+  std::printf("\nelement kernels: %s\n", simd_isa_name(isa));
   std::printf("\nmemory (VmRSS growth, %d-element box): mesh %.0f B + solver %.0f B per element\n", box.num_elements(),
               mesh_rss / ne, g_solver_rss / ne);
   const char* spin = std::getenv("GOMP_SPINCOUNT");

@@ -31,6 +31,22 @@ void for_each_colored_element(const Colouring& coloring, Body&& body) {
   }
 }
 
+/// Calls body(first, count) for consecutive runs of at most `width` elements of each colour (colour c is
+/// elements[offsets[c] .. offsets[c+1])); the runs of one colour run concurrently. The runs depend on the colouring and
+/// the width alone, never on the thread count. Raw arrays, so that kernels compiled per instruction set can call it.
+template <class Body>
+void for_each_colored_run(int num_colors, const Index* offsets, const Index* elements, int width, Body&& body) {
+  const Index total = offsets[num_colors] - offsets[0];
+#pragma omp parallel if (total >= kMinParallelItems)
+  for (int c = 0; c < num_colors; ++c) {
+    const Index first = offsets[c], n = offsets[c + 1] - first;
+    const Index runs = (n + width - 1) / width;
+#pragma omp for schedule(static)
+    for (Index k = 0; k < runs; ++k)
+      body(elements + first + k * width, static_cast<int>(std::min<Index>(width, n - k * width)));
+  }
+}
+
 /// Calls body(i) for i in [0, n) concurrently.
 template <class Body>
 void parallel_for(Index n, Body&& body) {

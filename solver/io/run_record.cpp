@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "solver/io/atomic_file.hpp"
+#include "solver/lagrange/simd_dispatch.hpp"
 #include "tamale_version.hpp"
 
 namespace tamale {
@@ -18,6 +19,7 @@ nlohmann::json run_record_header(const RunProvenance& p, const HexMesh& mesh) {
           {"overrides", p.overrides},
           {"parameters", p.parameters},
           {"threads", omp_get_max_threads()},
+          {"simd", simd_isa_name(active_simd_isa())},  // the element kernels' instruction set (same bits on each)
           {"mesh", {{"nodes", mesh.num_nodes()}, {"elements", mesh.num_elements()}, {"blocks", mesh.block_names}}}};
 }
 

@@ -46,6 +46,21 @@ struct ElementState {
   }
 };
 
+/// Raw pointers to one level of ElementState (P = const double* or double*): what the element kernels take, so
+/// that the kernels compiled for one instruction set touch no std::vector (lagrange/kernels_simd.cpp).
+template <class P>
+struct ElementArrays {
+  P sxx, syy, szz, sxy, syz, szx, q, volume, hourglass, energy, energy_lag;
+};
+inline ElementArrays<const double*> arrays_of(const ElementState& s) {
+  return {s.sxx.data(), s.syy.data(),    s.szz.data(),       s.sxy.data(),    s.syz.data(),       s.szx.data(),
+          s.q.data(),   s.volume.data(), s.hourglass.data(), s.energy.data(), s.energy_lag.data()};
+}
+inline ElementArrays<double*> arrays_of(ElementState& s) {
+  return {s.sxx.data(), s.syy.data(),    s.szz.data(),       s.sxy.data(),    s.syz.data(),       s.szx.data(),
+          s.q.data(),   s.volume.data(), s.hourglass.data(), s.energy.data(), s.energy_lag.data()};
+}
+
 struct ElementFields {
   ElementState cur, next;
   std::vector<double> mass;     ///< element mass (constant in the Lagrange step) [kg]

@@ -10,10 +10,11 @@
 namespace tamale {
 
 /// Eq. (14): h_ik = Σ_I u_iI Γ_Ik for i = x, y, z and the four modes k.
-inline void compute_hourglass_rates(const double (&gamma)[4][8], const hex8::Nodal& vx, const hex8::Nodal& vy,
-                                    const hex8::Nodal& vz, double (&h)[3][4]) noexcept {
+template <class T>
+inline void compute_hourglass_rates(const T (&gamma)[4][8], const hex8::NodalT<T>& vx, const hex8::NodalT<T>& vy,
+                                    const hex8::NodalT<T>& vz, T (&h)[3][4]) noexcept {
   for (int k = 0; k < 4; ++k) {
-    double hx = 0, hy = 0, hz = 0;
+    T hx = 0.0, hy = 0.0, hz = 0.0;
     for (int i = 0; i < 8; ++i) {
       hx += vx[i] * gamma[k][i];
       hy += vy[i] * gamma[k][i];
@@ -27,14 +28,15 @@ inline void compute_hourglass_rates(const double (&gamma)[4][8], const hex8::Nod
 
 /// Eq. (15): F_iI = −ρ V^{2/3} [0.25 Q_hg A + 25 Q_hg² |h_ik|] h_ik Γ_Ik (no sum over i), A the sound speed.
 /// The caller passes V^{2/3} (it already has V^{1/3} for the shock viscosity: one cube root per element).
-inline void compute_hourglass_viscous_force(const double (&gamma)[4][8], const double (&h)[3][4], double density,
-                                            double volume_two_thirds, double sound_speed, double q_hg,
-                                            hex8::Nodal& fx, hex8::Nodal& fy, hex8::Nodal& fz) noexcept {
-  const double scale = density * volume_two_thirds;
-  double c[3][4];
+template <class T>
+inline void compute_hourglass_viscous_force(const T (&gamma)[4][8], const T (&h)[3][4], T density,
+                                            T volume_two_thirds, T sound_speed, double q_hg, hex8::NodalT<T>& fx,
+                                            hex8::NodalT<T>& fy, hex8::NodalT<T>& fz) noexcept {
+  const T scale = density * volume_two_thirds;
+  T c[3][4];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 4; ++k)
-      c[i][k] = -scale * (0.25 * q_hg * sound_speed + 25.0 * q_hg * q_hg * std::fabs(h[i][k])) * h[i][k];
+      c[i][k] = -scale * (0.25 * q_hg * sound_speed + 25.0 * q_hg * q_hg * vabs(h[i][k])) * h[i][k];
   for (int n = 0; n < 8; ++n) {
     fx[n] = c[0][0] * gamma[0][n] + c[0][1] * gamma[1][n] + c[0][2] * gamma[2][n] + c[0][3] * gamma[3][n];
     fy[n] = c[1][0] * gamma[0][n] + c[1][1] * gamma[1][n] + c[1][2] * gamma[2][n] + c[1][3] * gamma[3][n];
@@ -50,12 +52,14 @@ inline void compute_hourglass_viscous_force(const double (&gamma)[4][8], const d
 /// misses (0.025 E t) on cubes and thin elements alike. (Flanagan–Belytschko's Σ B²/V scale equals this on a cube but
 /// grows as a²/t on thin elements: 40× too stiff at a/t = 10, measured as torsion 5849 Hz instead of ≈ 2680 Hz on the
 /// reference blade.)
-inline double hourglass_stiffness(const hex8::Geometry& g, double p_wave_modulus, double q_hg) noexcept {
+template <class T>
+inline T hourglass_stiffness(const hex8::GeometryT<T>& g, double p_wave_modulus, double q_hg) noexcept {
   return 0.1875 * q_hg * p_wave_modulus * g.volume / g.max_face_area;
 }
 
-inline void compute_hourglass_stiffness_force(const double (&gamma)[4][8], const double* g_ik, double k,
-                                              hex8::Nodal& fx, hex8::Nodal& fy, hex8::Nodal& fz) noexcept {
+template <class T>
+inline void compute_hourglass_stiffness_force(const T (&gamma)[4][8], const T* g_ik, T k, hex8::NodalT<T>& fx,
+                                              hex8::NodalT<T>& fy, hex8::NodalT<T>& fz) noexcept {
   for (int n = 0; n < 8; ++n) {
     fx[n] = -k * (g_ik[0] * gamma[0][n] + g_ik[1] * gamma[1][n] + g_ik[2] * gamma[2][n] + g_ik[3] * gamma[3][n]);
     fy[n] = -k * (g_ik[4] * gamma[0][n] + g_ik[5] * gamma[1][n] + g_ik[6] * gamma[2][n] + g_ik[7] * gamma[3][n]);
@@ -112,15 +116,18 @@ struct AssumedStrainModuli {
 
 /// The co-rotational frame of an element: rows are the unit axes x̂, ŷ, ẑ (global components), and the element's
 /// half-lengths a, b, c along them (c from the volume, V = 8abc, so it stays positive while V does).
-struct CorotationalFrame {
-  double r[3][3];
-  double a, b, c;
+template <class T>
+struct CorotationalFrameT {
+  T r[3][3];
+  T a, b, c;
 };
+using CorotationalFrame = CorotationalFrameT<double>;
 
-inline void compute_corotational_frame(const hex8::Nodal& x, const hex8::Nodal& y, const hex8::Nodal& z,
-                                       double volume, CorotationalFrame& f) noexcept {
+template <class T>
+inline void compute_corotational_frame(const hex8::NodalT<T>& x, const hex8::NodalT<T>& y, const hex8::NodalT<T>& z,
+                                       T volume, CorotationalFrameT<T>& f) noexcept {
   constexpr double sx[8] = {-1, 1, 1, -1, -1, 1, 1, -1}, sy[8] = {-1, -1, 1, 1, -1, -1, 1, 1};
-  double j0[3] = {0, 0, 0}, j1[3] = {0, 0, 0};  // ∂x/∂ξ, ∂x/∂η at the centre
+  T j0[3] = {0.0, 0.0, 0.0}, j1[3] = {0.0, 0.0, 0.0};  // ∂x/∂ξ, ∂x/∂η at the centre
   for (int i = 0; i < 8; ++i) {
     j0[0] += sx[i] * x[i];
     j0[1] += sx[i] * y[i];
@@ -133,14 +140,14 @@ inline void compute_corotational_frame(const hex8::Nodal& x, const hex8::Nodal& 
     j0[i] *= 0.125;
     j1[i] *= 0.125;
   }
-  const double a = std::sqrt(j0[0] * j0[0] + j0[1] * j0[1] + j0[2] * j0[2]);
-  const double ia = 1.0 / a;
-  const double e1[3] = {j0[0] * ia, j0[1] * ia, j0[2] * ia};
-  const double p = j1[0] * e1[0] + j1[1] * e1[1] + j1[2] * e1[2];
-  const double t[3] = {j1[0] - p * e1[0], j1[1] - p * e1[1], j1[2] - p * e1[2]};
-  const double b = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-  const double ib = 1.0 / b;
-  const double e2[3] = {t[0] * ib, t[1] * ib, t[2] * ib};
+  const T a = vsqrt(j0[0] * j0[0] + j0[1] * j0[1] + j0[2] * j0[2]);
+  const T ia = 1.0 / a;
+  const T e1[3] = {j0[0] * ia, j0[1] * ia, j0[2] * ia};
+  const T p = j1[0] * e1[0] + j1[1] * e1[1] + j1[2] * e1[2];
+  const T t[3] = {j1[0] - p * e1[0], j1[1] - p * e1[1], j1[2] - p * e1[2]};
+  const T b = vsqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+  const T ib = 1.0 / b;
+  const T e2[3] = {t[0] * ib, t[1] * ib, t[2] * ib};
   f.r[0][0] = e1[0];
   f.r[0][1] = e1[1];
   f.r[0][2] = e1[2];
@@ -156,33 +163,35 @@ inline void compute_corotational_frame(const hex8::Nodal& x, const hex8::Nodal& 
 }
 
 /// Q̂ = ∂U/∂ĝ of the assumed-strain energy (derivation above); ĝ and Q̂ in row order 4·i + k (i = x̂, ŷ, ẑ).
-inline void assumed_strain_stresses(const double* gh, double volume, double a, double b, double c,
-                                    const AssumedStrainModuli& m, double (&q)[12]) noexcept {
+template <class T>
+inline void assumed_strain_stresses(const T* gh, T volume, T a, T b, T c, const AssumedStrainModuli& m,
+                                    T (&q)[12]) noexcept {
   constexpr double s[4] = {-1, -1, 1, -1};
-  double e[12];
+  T e[12];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 4; ++k) e[4 * i + k] = 0.125 * s[k] * gh[4 * i + k];
-  const double ia = 1.0 / a, ib = 1.0 / b, ic = 1.0 / c;
-  const double w = volume / 3.0, ebar = w * m.plane_stress, nu = m.nu, wmu = w * m.mu, w3 = volume / 9.0 * m.youngs;
+  const T ia = 1.0 / a, ib = 1.0 / b, ic = 1.0 / c;
+  const T w = volume / 3.0, ebar = w * m.plane_stress, wmu = w * m.mu, w3 = volume / 9.0 * m.youngs;
+  const double nu = m.nu;
   enum { X0 = 0, X1, X2, X3, Y0, Y1, Y2, Y3, Z0, Z1, Z2, Z3 };
-  double d[12];  // ∂U/∂e
+  T d[12];  // ∂U/∂e
   {  // ζ-linear ε_x̂x̂ (e_x1) with ε_ŷŷ (e_y0)
-    const double al = e[X1] * ia, be = e[Y0] * ib;
+    const T al = e[X1] * ia, be = e[Y0] * ib;
     d[X1] = ebar * (al + nu * be) * ia;
     d[Y0] = ebar * (be + nu * al) * ib;
   }
   {  // η-linear ε_x̂x̂ (e_x2) with ε_ẑẑ (e_z0)
-    const double al = e[X2] * ia, be = e[Z0] * ic;
+    const T al = e[X2] * ia, be = e[Z0] * ic;
     d[X2] = ebar * (al + nu * be) * ia;
     d[Z0] = ebar * (be + nu * al) * ic;
   }
   {  // ξ-linear ε_ŷŷ (e_y2) with ε_ẑẑ (e_z1)
-    const double al = e[Y2] * ib, be = e[Z1] * ic;
+    const T al = e[Y2] * ib, be = e[Z1] * ic;
     d[Y2] = ebar * (al + nu * be) * ib;
     d[Z1] = ebar * (be + nu * al) * ic;
   }
   {  // twist shears of e_x0, e_y1, e_z2
-    const double s1 = e[X0] * ib + e[Y1] * ia, s2 = e[Y1] * ic + e[Z2] * ib, s3 = e[X0] * ic + e[Z2] * ia;
+    const T s1 = e[X0] * ib + e[Y1] * ia, s2 = e[Y1] * ic + e[Z2] * ib, s3 = e[X0] * ic + e[Z2] * ia;
     d[X0] = wmu * (s1 * ib + s3 * ic);
     d[Y1] = wmu * (s1 * ia + s2 * ic);
     d[Z2] = wmu * (s2 * ib + s3 * ia);
@@ -196,16 +205,16 @@ inline void assumed_strain_stresses(const double* gh, double volume, double a, d
 
 /// The assumed-strain hourglass force: co-rotational rates ĥ = R h, state ĝ_out = ĝ_in + Δt ĥ (Δt = 0: forces of
 /// the stored state), forces f_iI = −Σ_k (Rᵀ Q̂)_ik γ_Ik. `g_out` may alias `g_in`.
-inline void compute_assumed_strain_force(const CorotationalFrame& fr, const double (&gamma)[4][8],
-                                         const double (&h)[3][4], double dt, double volume,
-                                         const AssumedStrainModuli& m, const double* g_in, double* g_out,
-                                         hex8::Nodal& fx, hex8::Nodal& fy, hex8::Nodal& fz) noexcept {
+template <class T>
+inline void compute_assumed_strain_force(const CorotationalFrameT<T>& fr, const T (&gamma)[4][8], const T (&h)[3][4],
+                                         double dt, T volume, const AssumedStrainModuli& m, const T* g_in, T* g_out,
+                                         hex8::NodalT<T>& fx, hex8::NodalT<T>& fy, hex8::NodalT<T>& fz) noexcept {
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 4; ++k)
       g_out[4 * j + k] = g_in[4 * j + k] + dt * (fr.r[j][0] * h[0][k] + fr.r[j][1] * h[1][k] + fr.r[j][2] * h[2][k]);
-  double qh[12];
+  T qh[12];
   assumed_strain_stresses(g_out, volume, fr.a, fr.b, fr.c, m, qh);
-  double qg[3][4];  // global components
+  T qg[3][4];  // global components
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 4; ++k) qg[i][k] = fr.r[0][i] * qh[k] + fr.r[1][i] * qh[4 + k] + fr.r[2][i] * qh[8 + k];
   for (int n = 0; n < 8; ++n) {

@@ -5,15 +5,18 @@
 
 namespace tamale {
 
-/// Symmetric stress in Voigt-like order.
-struct Stress {
-  double xx, yy, zz, xy, yz, zx;
+/// Symmetric stress in Voigt-like order (T: see hex8::NodalT).
+template <class T>
+struct StressT {
+  T xx, yy, zz, xy, yz, zx;
 };
+using Stress = StressT<double>;
 
 /// f_iI = −Σ_j (σ_ij − q δ_ij) B_jI (eq. 11, q enters as in eq. 3: −q n_i).
-inline void compute_stress_force(const hex8::Geometry& g, const Stress& s, double q, hex8::Nodal& fx, hex8::Nodal& fy,
-                                 hex8::Nodal& fz) noexcept {
-  const double sxx = s.xx - q, syy = s.yy - q, szz = s.zz - q;
+template <class T>
+inline void compute_stress_force(const hex8::GeometryT<T>& g, const StressT<T>& s, T q, hex8::NodalT<T>& fx,
+                                 hex8::NodalT<T>& fy, hex8::NodalT<T>& fz) noexcept {
+  const T sxx = s.xx - q, syy = s.yy - q, szz = s.zz - q;
   for (int i = 0; i < 8; ++i) {
     fx[i] = -(sxx * g.bx[i] + s.xy * g.by[i] + s.zx * g.bz[i]);
     fy[i] = -(s.xy * g.bx[i] + syy * g.by[i] + s.yz * g.bz[i]);
@@ -22,10 +25,11 @@ inline void compute_stress_force(const hex8::Geometry& g, const Stress& s, doubl
 }
 
 /// Mean velocity gradient L_ij = (1/V) Σ_I v_iI B_jI (exact for a linear velocity field).
-inline void compute_velocity_gradient(const hex8::Geometry& g, const hex8::Nodal& vx, const hex8::Nodal& vy,
-                                      const hex8::Nodal& vz, double (&l)[3][3]) noexcept {
+template <class T>
+inline void compute_velocity_gradient(const hex8::GeometryT<T>& g, const hex8::NodalT<T>& vx,
+                                      const hex8::NodalT<T>& vy, const hex8::NodalT<T>& vz, T (&l)[3][3]) noexcept {
   for (auto& row : l)
-    for (double& v : row) v = 0.0;
+    for (T& v : row) v = 0.0;
   for (int i = 0; i < 8; ++i) {
     l[0][0] += vx[i] * g.bx[i];
     l[0][1] += vx[i] * g.by[i];
@@ -37,9 +41,9 @@ inline void compute_velocity_gradient(const hex8::Geometry& g, const hex8::Nodal
     l[2][1] += vz[i] * g.by[i];
     l[2][2] += vz[i] * g.bz[i];
   }
-  const double inv_v = 1.0 / g.volume;
+  const T inv_v = 1.0 / g.volume;
   for (auto& row : l)
-    for (double& v : row) v *= inv_v;
+    for (T& v : row) v *= inv_v;
 }
 
 }  // namespace tamale

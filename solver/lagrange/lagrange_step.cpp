@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <tuple>
+#include <utility>
 
 #include "solver/boundary/rotating_frame.hpp"
 #include "solver/core/error.hpp"
@@ -374,7 +375,7 @@ bool LagrangeSolver::update_elements(double dt, bool update_state) {
                     at_n1.x.data(), at_n1.y.data(), at_n1.z.data(),
                     at_n1.vx.data(), at_n1.vy.data(), at_n1.vz.data(),
                     n.fx.data(), n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
-                    &elems_.cur, &out, elems_.mass.data(), elems_.dt_limit.data()};
+                    arrays_of(std::as_const(elems_.cur)), arrays_of(out), elems_.mass.data(), elems_.dt_limit.data()};
   for (const auto& b : blocks_) {
     if (update_state)
       dispatch_solid_block<true>(d, b, dt);
@@ -386,12 +387,10 @@ bool LagrangeSolver::update_elements(double dt, bool update_state) {
       const GasKernelData gd{mesh_.connectivity.data(), at_n.x.data(), at_n.y.data(), at_n.z.data(),
                              at_n1.x.data(), at_n1.y.data(), at_n1.z.data(), at_n.vx.data(), at_n.vy.data(),
                              at_n.vz.data(), at_n1.vx.data(), at_n1.vy.data(), at_n1.vz.data(), n.fx.data(),
-                             n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(), &elems_.cur, &out,
-                             elems_.mass.data(), elems_.dt_limit.data()};
-      const double dt_half = dt_half_;
-      for (const auto& b : flow_.blocks)
-        parallel_for(static_cast<Index>(b.elements.size()),
-                     [&](Index k) noexcept { gas_lagrange_element(gd, b, dt_half, dt, b.elements[k]); });
+                             n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
+                             arrays_of(std::as_const(elems_.cur)), arrays_of(out), elems_.mass.data(),
+                             elems_.dt_limit.data()};
+      for (const auto& b : flow_.blocks) dispatch_gas_lagrange_block(gd, b, dt_half_, dt);
     }
     return reduce_dt_limits();  // the gas level is finished by advance_ale() and compute_gas_forces()
   }
@@ -496,12 +495,8 @@ void LagrangeSolver::compute_gas_forces(bool update_state) {
   const GasKernelData gd{mesh_.connectivity.data(), at.x.data(), at.y.data(), at.z.data(), at.x.data(), at.y.data(),
                          at.z.data(), at.vx.data(), at.vy.data(), at.vz.data(), at.vx.data(), at.vy.data(),
                          at.vz.data(), n.fx.data(), n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
-                         &st, &st, elems_.mass.data(), elems_.dt_limit.data()};
-  for (const auto& b : flow_.blocks)
-    if (b.hourglass_orthogonal)
-      for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element<true>(gd, b, e); });
-    else
-      for_each_colored_element(b.coloring, [&](Index e) noexcept { gas_force_element<false>(gd, b, e); });
+                         arrays_of(std::as_const(st)), arrays_of(st), elems_.mass.data(), elems_.dt_limit.data()};
+  for (const auto& b : flow_.blocks) dispatch_gas_force_block(gd, b);
   // Open boundaries: p_b on the face, ¼ of −p_b A per node (inflow only when non-reflecting: else its velocity is set).
   FlowBoundaries& bc = flow_.boundaries;
   ImpedanceNodes& imp = bc.impedance;

@@ -2,9 +2,16 @@
 // stable time step, then the eq. (11) stress force and eq. (14)-(15) hourglass force at t^{n+1} (or the stiffness or
 // assumed-strain forms of lagrange/hourglass.hpp), scattered to the element's nodes (callers run it per colour, so
 // the scatter needs no atomics).
+//
+// One source for one element and for a vector of elements: solid_element() is a template on its element access
+// (`Lanes`): OneElement here (T = double), or lagrange/simd_pack.hpp's PackElements (T = a SIMD vector of elements of
+// one colour, lagrange/kernels_simd.cpp). Each lane does exactly the scalar arithmetic, so both give the same
+// bits.
 #pragma once
 #include <cmath>
+#include <cstddef>
 
+#include "solver/core/lane_math.hpp"
 #include "solver/core/parallel.hpp"
 #include "solver/element/hex8.hpp"
 #include "solver/lagrange/fields.hpp"
@@ -24,116 +31,149 @@ struct SolidKernelData {
   const double *x1, *y1, *z1;  // positions at t^{n+1}
   const double *vx, *vy, *vz;  // velocities at t^{n+1/2}
   double *fx, *fy, *fz, *hx, *hy, *hz;
-  const ElementState* in;
-  ElementState* out;
+  ElementArrays<const double*> in;
+  ElementArrays<double*> out;  // may be `in` (forces of the stored state)
   const double* mass;
   double* dt_limit;
 };
 
-template <HourglassKind H, bool Orthogonal, bool UpdateState>
-void solid_element(const SolidKernelData& d, const SolidBlock& b, const AssumedStrainModuli& asm_moduli, double dt,
-                   Index e) noexcept {
-  const Index* nd = d.conn + 8 * static_cast<std::size_t>(e);
-  hex8::Nodal x, y, z, vx, vy, vz;
-  gather_nodal(nd, d.x1, d.y1, d.z1, x, y, z);
-  gather_nodal(nd, d.vx, d.vy, d.vz, vx, vy, vz);
-  const ElementState& in = *d.in;
-  ElementState& out = *d.out;
-  Stress s{in.sxx[e], in.syy[e], in.szz[e], in.sxy[e], in.syz[e], in.szx[e]};
-  double div_u = 0.0;
+/// A block's numbers the kernel needs, as plain values.
+struct SolidKernelParams {
+  LinearElastic material;
+  double p_wave_modulus = 0, hourglass_q = 0, q_linear = 0, q_quadratic = 0;
+  AssumedStrainModuli assumed_strain;
+  static SolidKernelParams of(const SolidBlock& b) noexcept {
+    return {b.material, b.material.p_wave_modulus(), b.hourglass_q, b.q_linear, b.q_quadratic,
+            AssumedStrainModuli::from(b.material)};
+  }
+};
+
+template <HourglassKind H, bool Orthogonal, bool UpdateState, class Lanes>
+[[gnu::always_inline]] inline void solid_element(const SolidKernelData& d, const SolidKernelParams& b, double dt,
+                                                 const Lanes& el) noexcept {
+  using T = typename Lanes::Real;
+  hex8::NodalT<T> x, y, z, vx, vy, vz;
+  for (int i = 0; i < 8; ++i) {
+    x[i] = el.node(d.x1, i);
+    y[i] = el.node(d.y1, i);
+    z[i] = el.node(d.z1, i);
+    vx[i] = el.node(d.vx, i);
+    vy[i] = el.node(d.vy, i);
+    vz[i] = el.node(d.vz, i);
+  }
+  StressT<T> s{el.elem(d.in.sxx), el.elem(d.in.syy), el.elem(d.in.szz),
+               el.elem(d.in.sxy), el.elem(d.in.syz), el.elem(d.in.szx)};
+  T div_u = 0.0;
   if constexpr (UpdateState) {
     // Kinematics at the half-step configuration x^{n+1/2} = ½(x^n + x^{n+1}), velocity u^{n+1/2}.
-    hex8::Nodal xh, yh, zh;
+    hex8::NodalT<T> xh, yh, zh;
     for (int i = 0; i < 8; ++i) {
-      xh[i] = 0.5 * (x[i] + d.xo[nd[i]]);
-      yh[i] = 0.5 * (y[i] + d.yo[nd[i]]);
-      zh[i] = 0.5 * (z[i] + d.zo[nd[i]]);
+      xh[i] = 0.5 * (x[i] + el.node(d.xo, i));
+      yh[i] = 0.5 * (y[i] + el.node(d.yo, i));
+      zh[i] = 0.5 * (z[i] + el.node(d.zo, i));
     }
-    hex8::Geometry gh;
+    hex8::GeometryT<T> gh;
     hex8::compute_geometry<false>(xh, yh, zh, gh);
-    double l[3][3];
+    T l[3][3];
     compute_velocity_gradient(gh, vx, vy, vz, l);
     div_u = l[0][0] + l[1][1] + l[2][2];
     s = advance_stress_linear_elastic(s, l, dt, b.material);
   }
-  hex8::Geometry g;
+  hex8::GeometryT<T> g;
   hex8::compute_geometry(x, y, z, g);
-  const double volume = g.volume;
-  const double density = d.mass[e] / volume;
-  const double c = std::sqrt(b.material.p_wave_modulus() / density);
-  const double ell = std::cbrt(volume);
-  const double q = UpdateState ? compute_shock_viscosity(density, c, ell, div_u, b.q_linear, b.q_quadratic) : in.q[e];
-  const double dt_e = estimate_stable_dt(hex8::characteristic_length(g), c, ell, div_u, b.q_linear, b.q_quadratic);
-  const bool ok = volume > 0.0 && std::isfinite(dt_e) && std::isfinite(s.xx + s.yy + s.zz + s.xy + s.yz + s.zx);
-  d.dt_limit[e] = ok ? dt_e : -1.0;
-  out.sxx[e] = s.xx;
-  out.syy[e] = s.yy;
-  out.szz[e] = s.zz;
-  out.sxy[e] = s.xy;
-  out.syz[e] = s.yz;
-  out.szx[e] = s.zx;
-  out.q[e] = q;
-  out.volume[e] = volume;
+  const T volume = g.volume;
+  const T density = el.elem(d.mass) / volume;
+  const T c = vsqrt(b.p_wave_modulus / density);
+  const T ell = vcbrt(volume);
+  T q;
+  if constexpr (UpdateState)
+    q = compute_shock_viscosity(density, c, ell, div_u, b.q_linear, b.q_quadratic);
+  else
+    q = el.elem(d.in.q);
+  const T dt_e = estimate_stable_dt(hex8::characteristic_length(g), c, ell, div_u, b.q_linear, b.q_quadratic);
+  const auto ok = (volume > 0.0) & vfinite(dt_e) & vfinite(s.xx + s.yy + s.zz + s.xy + s.yz + s.zx);
+  el.set_elem(d.dt_limit, vselect(ok, dt_e, T(-1.0)));
+  el.set_elem(d.out.sxx, s.xx);
+  el.set_elem(d.out.syy, s.yy);
+  el.set_elem(d.out.szz, s.zz);
+  el.set_elem(d.out.sxy, s.xy);
+  el.set_elem(d.out.syz, s.yz);
+  el.set_elem(d.out.szx, s.zx);
+  el.set_elem(d.out.q, q);
+  el.set_elem(d.out.volume, volume);
 
-  hex8::Nodal f0, f1, f2;
+  hex8::NodalT<T> f0, f1, f2;
   compute_stress_force(g, s, q, f0, f1, f2);  // eq. (11)
   for (int i = 0; i < 8; ++i) {
-    d.fx[nd[i]] += f0[i];
-    d.fy[nd[i]] += f1[i];
-    d.fz[nd[i]] += f2[i];
+    el.add_node(d.fx, i, f0[i]);
+    el.add_node(d.fy, i, f1[i]);
+    el.add_node(d.fz, i, f2[i]);
   }
   if constexpr (H != HourglassKind::None) {
-    double gamma[4][8];
+    T gamma[4][8];
     hex8::compute_hourglass_shapes<Orthogonal>(x, y, z, g, gamma);
-    double h[3][4];
+    T h[3][4];
     compute_hourglass_rates(gamma, vx, vy, vz, h);  // eq. (14)
     if constexpr (H == HourglassKind::Viscous) {
       compute_hourglass_viscous_force(gamma, h, density, ell * ell, c, b.hourglass_q, f0, f1, f2);  // eq. (15)
-    } else if constexpr (H == HourglassKind::AssumedStrain) {
-      CorotationalFrame fr;
-      compute_corotational_frame(x, y, z, volume, fr);
-      const double* g_in = in.hourglass.data() + 12 * static_cast<std::size_t>(e);
-      double* g_out = out.hourglass.data() + 12 * static_cast<std::size_t>(e);
-      compute_assumed_strain_force(fr, gamma, h, UpdateState ? dt : 0.0, volume, asm_moduli, g_in, g_out, f0, f1, f2);
-    } else {
-      const double* g_in = in.hourglass.data() + 12 * static_cast<std::size_t>(e);
-      double* g_out = out.hourglass.data() + 12 * static_cast<std::size_t>(e);
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 4; ++k) g_out[4 * i + k] = g_in[4 * i + k] + (UpdateState ? dt * h[i][k] : 0.0);
-      compute_hourglass_stiffness_force(gamma, g_out, hourglass_stiffness(g, b.material.p_wave_modulus(), b.hourglass_q),
-                                        f0, f1, f2);
+    } else {  // the stiffness and assumed-strain forms carry 12 hourglass amplitudes per element
+      T g_in[12], g_out[12];
+      for (int j = 0; j < 12; ++j) g_in[j] = el.elem12(d.in.hourglass, j);
+      if constexpr (H == HourglassKind::AssumedStrain) {
+        CorotationalFrameT<T> fr;
+        compute_corotational_frame(x, y, z, volume, fr);
+        compute_assumed_strain_force(fr, gamma, h, UpdateState ? dt : 0.0, volume, b.assumed_strain, g_in, g_out, f0,
+                                     f1, f2);
+      } else {
+        for (int i = 0; i < 3; ++i)
+          for (int k = 0; k < 4; ++k) {
+            if constexpr (UpdateState)
+              g_out[4 * i + k] = g_in[4 * i + k] + dt * h[i][k];
+            else
+              g_out[4 * i + k] = g_in[4 * i + k] + 0.0;
+          }
+        compute_hourglass_stiffness_force(gamma, g_out, hourglass_stiffness(g, b.p_wave_modulus, b.hourglass_q), f0,
+                                          f1, f2);
+      }
+      for (int j = 0; j < 12; ++j) el.set_elem12(d.out.hourglass, j, g_out[j]);
     }
     for (int i = 0; i < 8; ++i) {
-      d.hx[nd[i]] += f0[i];
-      d.hy[nd[i]] += f1[i];
-      d.hz[nd[i]] += f2[i];
+      el.add_node(d.hx, i, f0[i]);
+      el.add_node(d.hy, i, f1[i]);
+      el.add_node(d.hz, i, f2[i]);
     }
   }
 }
 
 template <HourglassKind H, bool Orthogonal, bool UpdateState>
-void run_solid_block(const SolidKernelData& d, const SolidBlock& b, double dt) {
-  const AssumedStrainModuli m = AssumedStrainModuli::from(b.material);
-  for_each_colored_element(b.coloring,
-                           [&](Index e) noexcept { solid_element<H, Orthogonal, UpdateState>(d, b, m, dt, e); });
+void run_solid_block_scalar(const SolidKernelData& d, const SolidBlock& b, double dt) {
+  const SolidKernelParams p = SolidKernelParams::of(b);
+  for_each_colored_element(b.coloring, [&](Index e) noexcept {
+    solid_element<H, Orthogonal, UpdateState>(d, p, dt, OneElement{e, d.conn + 8 * static_cast<std::size_t>(e)});
+  });
 }
 
-// Chooses the kernel instance once per block, outside the element loop.
+/// The solid elements of one block over one step: the vectorised kernel of the active instruction set where the
+/// block's hourglass form has one (lagrange/simd_dispatch.hpp), the scalar one otherwise. Chosen once per block,
+/// outside the element loop.
 template <bool UpdateState>
-void dispatch_solid_block(const SolidKernelData& d, const SolidBlock& b, double dt) {
+void dispatch_solid_block(const SolidKernelData& d, const SolidBlock& b, double dt);
+
+template <bool UpdateState>
+void dispatch_solid_block_scalar(const SolidKernelData& d, const SolidBlock& b, double dt) {
   switch (b.hourglass) {
     case HourglassKind::Viscous:
-      b.hourglass_orthogonal ? run_solid_block<HourglassKind::Viscous, true, UpdateState>(d, b, dt)
-                             : run_solid_block<HourglassKind::Viscous, false, UpdateState>(d, b, dt);
+      b.hourglass_orthogonal ? run_solid_block_scalar<HourglassKind::Viscous, true, UpdateState>(d, b, dt)
+                             : run_solid_block_scalar<HourglassKind::Viscous, false, UpdateState>(d, b, dt);
       break;
     case HourglassKind::Stiffness:
-      run_solid_block<HourglassKind::Stiffness, true, UpdateState>(d, b, dt);
+      run_solid_block_scalar<HourglassKind::Stiffness, true, UpdateState>(d, b, dt);
       break;
     case HourglassKind::None:
-      run_solid_block<HourglassKind::None, false, UpdateState>(d, b, dt);
+      run_solid_block_scalar<HourglassKind::None, false, UpdateState>(d, b, dt);
       break;
     case HourglassKind::AssumedStrain:
-      run_solid_block<HourglassKind::AssumedStrain, true, UpdateState>(d, b, dt);
+      run_solid_block_scalar<HourglassKind::AssumedStrain, true, UpdateState>(d, b, dt);
       break;
   }
 }

@@ -55,6 +55,7 @@
 // the air step (coarse passage: 385 W subcycled, 61 W for the held blade on the air's own step, 1.3 W on the common
 // step) and moves the subcycled passage's pressure ratio by +0.8 % and the blade's steady tip deflection by +1.5 %.
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -306,7 +307,7 @@ bool LagrangeSolver::solid_substep(double h_kick, double h, double load, const E
                           n.next.x.data(), n.next.y.data(), n.next.z.data(),
                           n.next.vx.data(), n.next.vy.data(), n.next.vz.data(),
                           n.fx.data(), n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
-                          in, out, elems_.mass.data(), elems_.dt_limit.data()};
+                          arrays_of(*in), arrays_of(*out), elems_.mass.data(), elems_.dt_limit.data()};
   for (const auto& b : blocks_) dispatch_solid_block<true>(d, b, h);
   if (!reduce_solid_dt_limits()) return false;
   // Tied nodes sliding on the hub: velocities turned with the node (turn_wall_velocities, after the work sums).
@@ -474,11 +475,10 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     const GasKernelData gd{mesh_.connectivity.data(), at_n.x.data(), at_n.y.data(), at_n.z.data(),
                            at_n1.x.data(), at_n1.y.data(), at_n1.z.data(), at_n.vx.data(), at_n.vy.data(),
                            at_n.vz.data(), at_n1.vx.data(), at_n1.vy.data(), at_n1.vz.data(), n.fx.data(),
-                           n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(), &elems_.cur,
-                           &elems_.next, elems_.mass.data(), elems_.dt_limit.data()};
-    for (const auto& gb : flow_.blocks)
-      parallel_for(static_cast<Index>(gb.elements.size()),
-                   [&](Index k) noexcept { gas_lagrange_element(gd, gb, dt_half, dt, gb.elements[k]); });
+                           n.fy.data(), n.fz.data(), n.hx.data(), n.hy.data(), n.hz.data(),
+                           arrays_of(std::as_const(elems_.cur)), arrays_of(elems_.next), elems_.mass.data(),
+                           elems_.dt_limit.data()};
+    for (const auto& gb : flow_.blocks) dispatch_gas_lagrange_block(gd, gb, dt_half, dt);
   }
   if (!reduce_dt_limits()) return fail();  // an air element inverted or emptied (as update_elements reports it)
   turn_wall_velocities();  // the air's wall nodes; the tied ones were turned on every substep:

@@ -2,16 +2,23 @@
 #pragma once
 #include <cmath>
 
+#include "solver/core/lane_math.hpp"
+
 namespace tamale {
 
 struct IdealGas {
   double gamma = 1.4;        ///< ratio of specific heats [-]
   double gas_constant = 287; ///< R [J/(kg K)] (temperatures in diagnostics only)
 
-  double pressure(double density, double energy) const noexcept { return (gamma - 1.0) * density * energy; }
+  /// (T: double, or a vector of elements, as the element kernels take it: core/lane_math.hpp.)
+  template <class T>
+  T pressure(T density, T energy) const noexcept {
+    return (gamma - 1.0) * density * energy;
+  }
   double energy(double density, double pressure) const noexcept { return pressure / ((gamma - 1.0) * density); }
-  double sound_speed(double density, double pressure) const noexcept {
-    return std::sqrt(gamma * (pressure > 0.0 ? pressure : 0.0) / density);
+  template <class T>
+  T sound_speed(T density, T pressure) const noexcept {
+    return vsqrt(gamma * vselect(pressure > 0.0, pressure, T(0.0)) / density);
   }
 };
 

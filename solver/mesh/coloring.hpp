@@ -17,6 +17,9 @@ class Coloring {
   int num_colors() const { return static_cast<int>(offsets_.size()) - 1; }
   Index size(int c) const { return offsets_[c + 1] - offsets_[c]; }
   Index element(int c, Index k) const { return elements_[offsets_[c] + k]; }
+  /// Colour c's elements are elements()[offsets()[c] .. offsets()[c+1]) (num_colors() + 1 offsets).
+  const Index* offsets() const { return offsets_.data(); }
+  const Index* elements() const { return elements_.data(); }
   /// Colour of each coloured element, -1 for those not coloured here (indexed by element id).
   const std::vector<int>& color_of() const { return color_of_; }
   /// True when no two elements of one colour share a node (checked in tests).

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "solver/core/error.hpp"
 #include "solver/lagrange/solid_kernel.hpp"
@@ -27,14 +28,15 @@ struct LocalElement {
     out.resize(1);
   }
   SolidKernelData data() {
-    return {conn, xo, yo, zo, x1, y1, z1, vx, vy, vz, fx, fy, fz, hx, hy, hz, &in, &out, &mass, &dt_limit};
+    return {conn, xo, yo, zo, x1, y1, z1, vx, vy, vz, fx, fy, fz, hx, hy, hz, arrays_of(std::as_const(in)), arrays_of(out),
+            &mass, &dt_limit};
   }
 };
 
 /// Total nodal force (stress + hourglass) of the element displaced by δ along local dof j (node j/3, component j%3)
 /// from its state, as one explicit step of unit Δt with velocity δ: the incremental tangent of the kernel.
 template <HourglassKind H, bool Orthogonal>
-void element_forces(LocalElement& le, const SolidBlock& b, const AssumedStrainModuli& m, int j, double delta,
+void element_forces(LocalElement& le, const SolidKernelParams& p, int j, double delta,
                     double (&f)[24]) {
   for (int i = 0; i < 8; ++i) {
     le.x1[i] = le.xo[i];
@@ -46,7 +48,7 @@ void element_forces(LocalElement& le, const SolidBlock& b, const AssumedStrainMo
   const int node = j / 3, comp = j % 3;
   (comp == 0 ? le.x1 : comp == 1 ? le.y1 : le.z1)[node] += delta;
   (comp == 0 ? le.vx : comp == 1 ? le.vy : le.vz)[node] = delta;
-  solid_element<H, Orthogonal, true>(le.data(), b, m, 1.0, 0);
+  solid_element<H, Orthogonal, true>(le.data(), p, 1.0, OneElement{0, le.conn});
   for (int i = 0; i < 8; ++i) {
     f[3 * i] = le.fx[i] + le.hx[i];
     f[3 * i + 1] = le.fy[i] + le.hy[i];
@@ -58,7 +60,7 @@ template <HourglassKind H, bool Orthogonal>
 void block_tangent(const LagrangeSolver& s, const SolidBlock& block, TangentStiffness& k) {
   SolidBlock b = block;
   b.q_linear = b.q_quadratic = 0.0;  // the shock viscosity of a perturbation is not a stiffness
-  const AssumedStrainModuli m = AssumedStrainModuli::from(b.material);
+  const SolidKernelParams p = SolidKernelParams::of(b);
   const NodeFields& n = s.nodes();
   const ElementState& st = s.elements().cur;
   LocalElement le;
@@ -82,8 +84,8 @@ void block_tangent(const LagrangeSolver& s, const SolidBlock& block, TangentStif
     le.mass = s.elements().mass[e];
     const double delta = 1e-7 * std::cbrt(st.volume[e]);
     for (int j = 0; j < 24; ++j) {
-      element_forces<H, Orthogonal>(le, b, m, j, delta, fp);
-      element_forces<H, Orthogonal>(le, b, m, j, -delta, fm);
+      element_forces<H, Orthogonal>(le, p, j, delta, fp);
+      element_forces<H, Orthogonal>(le, p, j, -delta, fm);
       for (int i = 0; i < 24; ++i) ke[i][j] = -(fp[i] - fm[i]) / (2.0 * delta);
     }
     double kmax = 0, amax = 0;

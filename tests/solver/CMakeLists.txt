@@ -21,5 +21,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fsi/CMakeLists.txt)
   add_subdirectory(fsi)  # the coupled model (issue 11)
 endif()
 add_subdirectory(inflow)  # the in-flow study (issue 12)
+tamale_add_test(tamale_simd_kernel_test unit simd_kernel_test.cpp)  # issue 14: vectorised = scalar, bit for bit
 tamale_add_test(tamale_modal_test verification modal_test.cpp)  # issue 13
 target_link_libraries(tamale_modal_test PRIVATE tamale_modal)

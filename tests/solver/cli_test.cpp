@@ -22,12 +22,13 @@ namespace {
 const std::string kBin = std::string(TAMALE_BIN_DIR) + "/tamale";
 const std::string kCase = std::string(TAMALE_SOURCE_DIR) + "/cases/transonic-rotor/vacuum.toml";
 
-int run(const std::string& args, std::string* output = nullptr) {
+/// `env`: variable assignments put before the command (e.g. "TAMALE_SIMD=scalar").
+int run(const std::string& args, std::string* output = nullptr, const std::string& env = "") {
   // ctest runs each test in its own process, side by side: the log name must be unique per process and call.
   static int calls = 0;
   const fs::path log = fs::temp_directory_path() /
                        ("tamale_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
-  const int status = std::system((kBin + " " + args + " > " + log.string() + " 2>&1").c_str());
+  const int status = std::system((env + " " + kBin + " " + args + " > " + log.string() + " 2>&1").c_str());
   if (output) {
     std::ifstream in(log);
     std::stringstream s;
@@ -72,6 +73,10 @@ TEST(Cli, UsageAndInputErrorsExitTwo) {
   EXPECT_EQ(run("run " + kCase + " -o " + scratch("bad").string() + " --set blade.chrod=1", &out), 2);
   EXPECT_NE(out.find("key 'blade.chrod': unknown key"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(scratch("bad") / "run.json"));  // nothing was started
+  EXPECT_EQ(run("run " + kCase + " -o " + scratch("bad").string(), &out, "TAMALE_SIMD=avx3"), 2);
+  EXPECT_NE(out.find("TAMALE_SIMD"), std::string::npos) << out;
+  EXPECT_NE(out.find("'avx3'"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(scratch("bad") / "run.json"));
 }
 
 TEST(Cli, MeshCommandWritesTheBladeAndReportsQuality) {
@@ -92,11 +97,17 @@ TEST(Cli, RunDirectoryIsCompleteAndBitIdenticalForOneAndTwoThreads) {
   const fs::path a = scratch("t1"), b = scratch("t2");
   ASSERT_EQ(run("run " + kCase + " -o " + a.string() + " --threads 1" + sets), 0);
   ASSERT_EQ(run("run " + kCase + " -o " + b.string() + " --threads 2" + sets), 0);
+  // The scalar element kernel gives the vectorised kernels' bits (issue 14; lagrange/simd_pack.hpp).
+  const fs::path c = scratch("t1_scalar");
+  ASSERT_EQ(run("run " + kCase + " -o " + c.string() + " --threads 1" + sets, nullptr, "TAMALE_SIMD=scalar"), 0);
   const std::string ha = slurp(a / "history.csv"), hb = slurp(b / "history.csv");
   EXPECT_GT(ha.size(), 10000u);
   EXPECT_EQ(ha, hb);
+  EXPECT_EQ(ha, slurp(c / "history.csv"));
   EXPECT_EQ(slurp(a / "relax.csv"), slurp(b / "relax.csv"));
+  EXPECT_EQ(nlohmann::json::parse(slurp(c / "run.json"))["simd"], "scalar");
   const auto j = nlohmann::json::parse(slurp(a / "run.json"));
+  EXPECT_TRUE(j["simd"].is_string());
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["case_sha256"].get<std::string>().size(), 64u);
   EXPECT_EQ(j["mesh"]["elements"], 532);
