@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "solver/core/error.hpp"
+#include "solver/core/parallel.hpp"
 
 namespace tamale {
 
@@ -85,6 +86,7 @@ struct SlideSurface::Impl {
   std::vector<SlidePoint> point, point0;
   std::vector<Index> row_slave_local;
   std::vector<char> primary;
+  std::vector<Index> primary_rows, secondary_rows;  ///< rows whose slave is first met here / already placed
   // per-step scratch (allocated once)
   std::vector<double> rn;            ///< 3 per row: normal
   std::vector<double> rphi;          ///< 4 per row
@@ -309,6 +311,8 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
     }
   }
   m.point0 = m.point;
+  for (std::size_t r = 0; r < m.primary.size(); ++r)
+    (m.primary[r] ? m.primary_rows : m.secondary_rows).push_back(static_cast<Index>(r));
   const std::size_t nr = m.point.size(), nl = all.size();
   m.rn.assign(3 * nr, 0.0);
   m.rphi.assign(4 * nr, 0.0);
@@ -477,10 +481,12 @@ bool SlideSurface::close_slave_gaps(const double* x, const double* y, const doub
   return true;
 }
 
+// Each row tracks its own point and a primary row moves its own slave (a slave is no master), so the rows of each
+// loop are independent: threaded, with the same result for any thread count.
 void SlideSurface::project_positions(double* x, double* y, double* z) {
   Impl& m = *impl_;
-  for (std::size_t r = 0; r < m.point.size(); ++r) {
-    if (!m.primary[r]) continue;
+  parallel_for(static_cast<Index>(m.primary_rows.size()), [&](Index k) noexcept {
+    const std::size_t r = static_cast<std::size_t>(m.primary_rows[k]);
     const Index n = m.nodes[m.row_slave_local[r]];
     const double q[3] = {x[n], y[n], z[n]};
     SlidePoint& p = m.point[r];
@@ -491,13 +497,13 @@ void SlideSurface::project_positions(double* x, double* y, double* z) {
     x[n] = out[0];
     y[n] = out[1];
     z[n] = out[2];
-  }
-  for (std::size_t r = 0; r < m.point.size(); ++r) {
-    if (m.primary[r]) continue;
+  });
+  parallel_for(static_cast<Index>(m.secondary_rows.size()), [&](Index k) noexcept {
+    const std::size_t r = static_cast<std::size_t>(m.secondary_rows[k]);
     const Index n = m.nodes[m.row_slave_local[r]];
     const double q[3] = {x[n], y[n], z[n]};
     m.track(m.sides[m.point[r].side], m.point[r], q, x, y, z);
-  }
+  });
 }
 
 void SlideSurface::point_position(const SlidePoint& p, const double* x, const double* y, const double* z,
