@@ -7,8 +7,10 @@ function(tamale_add_test name label)
   target_link_libraries(${name} PRIVATE GTest::gtest_main tamale::options tamale::warnings ${TAMALE_TEST_LIBS})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
   # One OpenMP thread per test process: ctest runs tests side by side, and oversubscribed OpenMP barriers are slow.
-  # Tests of threading ask for their thread count explicitly (tamale run --threads N).
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1
+  # Tests of threading ask for their thread count explicitly (tamale run --threads N). TAMALE_PARALLEL_MIN_ITEMS=512:
+  # loops of 512 items and more run threaded (the default, 4096, would leave the tests' small meshes on one thread,
+  # and their 1-against-2-thread comparisons would check nothing; solver/core/parallel.hpp).
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=1;TAMALE_PARALLEL_MIN_ITEMS=512"
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "solver/core/parallel.hpp"  // parallel_min_items
+
 namespace tamale {
 
 namespace {
@@ -58,6 +60,21 @@ std::string omp_wait_policy_description() {
     if (is_set(name)) s += (s.empty() ? "" : " ") + std::string(name) + "=" + std::getenv(name);
   if (s.empty()) return std::string("libgomp default") + (marker != nullptr ? std::string(" (") + marker + ")" : "");
   return s + (ours ? " (tamale default)" : " (user)");
+}
+
+}  // namespace tamale
+
+namespace tamale {
+
+Index parallel_min_items() noexcept {
+  static const Index value = [] {
+    const char* env = std::getenv("TAMALE_PARALLEL_MIN_ITEMS");
+    if (!env || !*env) return kDefaultParallelMinItems;
+    char* end = nullptr;
+    const long v = std::strtol(env, &end, 10);
+    return (end && *end == '\0' && v >= 0 && v <= (1L << 30)) ? static_cast<Index>(v) : kDefaultParallelMinItems;
+  }();
+  return value;
 }
 
 }  // namespace tamale

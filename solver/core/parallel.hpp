@@ -12,10 +12,15 @@
 
 namespace tamale {
 
-/// Below this many items a loop runs on one thread: a parallel region and its barriers cost microseconds, more than
-/// the work of a few hundred nodes, and far more when the cores are oversubscribed. Serial and threaded execution
-/// visit the same colours and chunks in the same order, so results do not depend on this switch.
-inline constexpr Index kMinParallelItems = 512;
+/// Below this many items a loop runs on one thread: with the wait policy tamale runs with (threads sleep after ~10 us
+/// at a barrier, core/omp_runtime.hpp) waking a thread costs 5-10 us here, more than the vectorised kernels' work on a
+/// few thousand elements or nodes (the 532-element blade's step: 100 us on one thread, 185 us on two at a threshold of
+/// 512, 100 us on two at 4096; scripts/bench). Serial and threaded execution visit the same colours and chunks in the
+/// same order, so results do not depend on this switch. Default 4096; the environment's TAMALE_PARALLEL_MIN_ITEMS
+/// (read once) overrides it: the test suite sets 512, so that its small meshes run threaded and their thread-count
+/// independence is checked (tests/CMakeLists.txt).
+Index parallel_min_items() noexcept;
+inline constexpr Index kDefaultParallelMinItems = 4096;
 
 /// Calls body(e) for every element of the colouring (mesh/coloring.hpp's Coloring: num_colors(), size(c),
 /// element(c, k)); elements of one colour run concurrently. A template, so that core/ needs nothing of mesh/.
@@ -23,7 +28,7 @@ template <class Colouring, class Body>
 void for_each_colored_element(const Colouring& coloring, Body&& body) {
   Index total = 0;
   for (int c = 0; c < coloring.num_colors(); ++c) total += coloring.size(c);
-#pragma omp parallel if (total >= kMinParallelItems)
+#pragma omp parallel if (total >= parallel_min_items())
   for (int c = 0; c < coloring.num_colors(); ++c) {
     const Index n = coloring.size(c);
 #pragma omp for schedule(static)
@@ -37,7 +42,7 @@ void for_each_colored_element(const Colouring& coloring, Body&& body) {
 template <class Body>
 void for_each_colored_run(int num_colors, const Index* offsets, const Index* elements, int width, Body&& body) {
   const Index total = offsets[num_colors] - offsets[0];
-#pragma omp parallel if (total >= kMinParallelItems)
+#pragma omp parallel if (total >= parallel_min_items())
   for (int c = 0; c < num_colors; ++c) {
     const Index first = offsets[c], n = offsets[c + 1] - first;
     const Index runs = (n + width - 1) / width;
@@ -47,10 +52,10 @@ void for_each_colored_run(int num_colors, const Index* offsets, const Index* ele
   }
 }
 
-/// Calls body(i) for i in [0, n) concurrently.
+/// Calls body(i) for i in [0, n) concurrently (when n >= min_items: a loop of costly items may ask for fewer).
 template <class Body>
-void parallel_for(Index n, Body&& body) {
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+void parallel_for(Index n, Body&& body, Index min_items = parallel_min_items()) {
+#pragma omp parallel for schedule(static) if (n >= min_items)
   for (Index i = 0; i < n; ++i) body(i);
 }
 

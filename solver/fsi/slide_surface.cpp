@@ -482,7 +482,9 @@ bool SlideSurface::close_slave_gaps(const double* x, const double* y, const doub
 }
 
 // Each row tracks its own point and a primary row moves its own slave (a slave is no master), so the rows of each
-// loop are independent: threaded, with the same result for any thread count.
+// loop are independent: threaded, with the same result for any thread count. A row costs a few Gauss-Newton
+// projections (about a microsecond), so a few hundred rows are worth a second thread.
+constexpr Index kMinProjectionRows = 256;
 void SlideSurface::project_positions(double* x, double* y, double* z) {
   Impl& m = *impl_;
   parallel_for(static_cast<Index>(m.primary_rows.size()), [&](Index k) noexcept {
@@ -497,13 +499,13 @@ void SlideSurface::project_positions(double* x, double* y, double* z) {
     x[n] = out[0];
     y[n] = out[1];
     z[n] = out[2];
-  });
+  }, kMinProjectionRows);
   parallel_for(static_cast<Index>(m.secondary_rows.size()), [&](Index k) noexcept {
     const std::size_t r = static_cast<std::size_t>(m.secondary_rows[k]);
     const Index n = m.nodes[m.row_slave_local[r]];
     const double q[3] = {x[n], y[n], z[n]};
     m.track(m.sides[m.point[r].side], m.point[r], q, x, y, z);
-  });
+  }, kMinProjectionRows);
 }
 
 void SlideSurface::point_position(const SlidePoint& p, const double* x, const double* y, const double* z,

@@ -412,7 +412,7 @@ bool LagrangeSolver::reduce_dt_limits() {
   const Index ne = mesh_.num_elements();
   const double* lim = elems_.dt_limit.data();
   const std::uint8_t* medium = element_medium_.data();
-#pragma omp parallel for reduction(min : dt_solid, dt_gas, bad) schedule(static) if (ne >= kMinParallelItems)
+#pragma omp parallel for reduction(min : dt_solid, dt_gas, bad) schedule(static) if (ne >= parallel_min_items())
   for (Index e = 0; e < ne; ++e) {
     if (lim[e] < 0.0) bad = std::min(bad, e);
     if (medium[e])

@@ -161,7 +161,7 @@ bool LagrangeSolver::reduce_solid_dt_limits() {
   const Index ns = static_cast<Index>(solid_elements_.size());
   const Index* el = solid_elements_.data();
   const double* lim = elems_.dt_limit.data();
-#pragma omp parallel for reduction(min : dt_solid, bad) schedule(static) if (ns >= kMinParallelItems)
+#pragma omp parallel for reduction(min : dt_solid, bad) schedule(static) if (ns >= parallel_min_items())
   for (Index k = 0; k < ns; ++k) {
     const Index e = el[k];
     if (lim[e] < 0.0)
