@@ -83,11 +83,7 @@ template <class Lanes>
   }
   const T energy = el.elem(d.in.energy) - dt_half * ((p_n + el.elem(d.in.q)) * dvdt + w_hg) / m;
   // V^{n+1} and the rate of compression over [t^n, t^{n+1}] for q^{n+1/2}.
-  for (int i = 0; i < 8; ++i) {
-    x[i] = el.node(d.x1, i);
-    y[i] = el.node(d.y1, i);
-    z[i] = el.node(d.z1, i);
-  }
+  gather_nodal(el, d.x1, d.y1, d.z1, x, y, z);
   hex8::GeometryT<T> g1;
   hex8::compute_geometry<false>(x, y, z, g1);
   const T v0 = g.volume, v1 = g1.volume, vmid = 0.5 * (v0 + v1);
@@ -112,14 +108,8 @@ template <bool OrthogonalHourglass, class Lanes>
                                                      const Lanes& el) noexcept {
   using T = typename Lanes::Real;
   hex8::NodalT<T> x, y, z, vx, vy, vz;
-  for (int i = 0; i < 8; ++i) {
-    x[i] = el.node(d.x1, i);
-    y[i] = el.node(d.y1, i);
-    z[i] = el.node(d.z1, i);
-    vx[i] = el.node(d.v1x, i);
-    vy[i] = el.node(d.v1y, i);
-    vz[i] = el.node(d.v1z, i);
-  }
+  gather_nodal(el, d.x1, d.y1, d.z1, x, y, z);
+  gather_nodal(el, d.v1x, d.v1y, d.v1z, vx, vy, vz);
   hex8::GeometryT<T> g;
   hex8::compute_geometry(x, y, z, g);
   const T volume = g.volume, m = el.elem(d.mass);

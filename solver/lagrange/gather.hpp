@@ -5,6 +5,7 @@
 #include <cstddef>
 
 #include "solver/core/types.hpp"
+#include "solver/element/hex8.hpp"
 
 namespace tamale {
 
@@ -21,5 +22,18 @@ struct OneElement {
   double elem12(const double* a, int j) const noexcept { return a[12 * static_cast<std::size_t>(e) + j]; }
   void set_elem12(double* a, int j, double v) const noexcept { a[12 * static_cast<std::size_t>(e) + j] = v; }
 };
+
+/// ga[i] = a[node i], gb[i] = b[node i], gc[i] = c[node i] for the element's (or the vector's) eight nodes.
+template <class Lanes>
+[[gnu::always_inline]] inline void gather_nodal(const Lanes& el, const double* a, const double* b, const double* c,
+                                                hex8::NodalT<typename Lanes::Real>& ga,
+                                                hex8::NodalT<typename Lanes::Real>& gb,
+                                                hex8::NodalT<typename Lanes::Real>& gc) noexcept {
+  for (int i = 0; i < 8; ++i) {
+    ga[i] = el.node(a, i);
+    gb[i] = el.node(b, i);
+    gc[i] = el.node(c, i);
+  }
+}
 
 }  // namespace tamale

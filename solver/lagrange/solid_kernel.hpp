@@ -53,14 +53,8 @@ template <HourglassKind H, bool Orthogonal, bool UpdateState, class Lanes>
                                                  const Lanes& el) noexcept {
   using T = typename Lanes::Real;
   hex8::NodalT<T> x, y, z, vx, vy, vz;
-  for (int i = 0; i < 8; ++i) {
-    x[i] = el.node(d.x1, i);
-    y[i] = el.node(d.y1, i);
-    z[i] = el.node(d.z1, i);
-    vx[i] = el.node(d.vx, i);
-    vy[i] = el.node(d.vy, i);
-    vz[i] = el.node(d.vz, i);
-  }
+  gather_nodal(el, d.x1, d.y1, d.z1, x, y, z);
+  gather_nodal(el, d.vx, d.vy, d.vz, vx, vy, vz);
   StressT<T> s{el.elem(d.in.sxx), el.elem(d.in.syy), el.elem(d.in.szz),
                el.elem(d.in.sxy), el.elem(d.in.syz), el.elem(d.in.szx)};
   T div_u = 0.0;

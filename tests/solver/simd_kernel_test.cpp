@@ -6,11 +6,13 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <vector>
 
 #include "solver/core/error.hpp"
+#include "solver/core/parallel.hpp"
 #include "solver/lagrange/lagrange_step.hpp"
 #include "solver/lagrange/simd_dispatch.hpp"
 #include "solver/mesh/generators.hpp"
@@ -20,6 +22,10 @@
 using namespace tamale;
 
 namespace {
+
+// Threaded from 512 items as under ctest (tests/CMakeLists.txt), also when the binary is run by hand: the meshes below
+// are smaller than the default threshold, and the 2-thread runs must run threaded.
+const bool kThreadedFrom512 = (setenv("TAMALE_PARALLEL_MIN_ITEMS", "512", 0), true);
 
 // 13 × 9 × 5 = 585 elements: above the threading threshold (core/parallel.hpp), colours of sizes no SIMD width
 // divides (short last runs).
@@ -67,6 +73,8 @@ bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST(SimdKernel, EveryInstructionSetGivesTheScalarKernelsBits) {
+  ASSERT_TRUE(kThreadedFrom512);
+  ASSERT_LE(parallel_min_items(), 585) << "the 2-thread runs would not run threaded";
   const auto isas = available_simd_isas();
   ASSERT_EQ(isas.front(), SimdIsa::Scalar);
   for (auto [hg, orthogonal] : {std::pair{HourglassKind::Viscous, false}, std::pair{HourglassKind::Viscous, true},
