@@ -20,3 +20,12 @@ if(TAMALE_BUILD_SOLVER)
 endif()
 add_subdirectory(post)
 add_subdirectory(render)
+
+# The README's first command, end to end on the binaries of this build (no setup, no build; about 4 minutes on 2
+# cores): every run of the first look, the report and its figures. It once failed after the passage on a case key.
+if(TAMALE_BUILD_SOLVER)
+  add_test(NAME demo_first_look
+           COMMAND env TAMALE_BUILD_DIR=${PROJECT_BINARY_DIR} DEMO_OUT=${PROJECT_BINARY_DIR}/demo-test
+                   ${PROJECT_SOURCE_DIR}/scripts/demo)
+  set_tests_properties(demo_first_look PROPERTIES LABELS cli TIMEOUT 1200)
+endif()
