@@ -11,10 +11,11 @@
 #include <sstream>
 
 #include "solver/core/error.hpp"
-#include "solver/lagrange/simd_dispatch.hpp"
 #include "solver/core/omp_runtime.hpp"
+#include "solver/core/parallel.hpp"
 #include "solver/driver.hpp"
 #include "solver/flow_driver.hpp"  // flow (issue 5)
+#include "solver/lagrange/simd_dispatch.hpp"  // issue 14
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/case_file.hpp"
 #include "solver/io/config.hpp"
@@ -186,7 +187,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (threads > 0) omp_set_num_threads(threads);
-    (void)active_simd_isa();  // a TAMALE_SIMD the CPU lacks is bad input, reported before any work (issue 14)
+    (void)active_simd_isa();      // a TAMALE_SIMD the CPU lacks and a malformed TAMALE_PARALLEL_MIN_ITEMS are
+    (void)parallel_min_items();   // bad input, reported before any work (issue 14)
     if (!restart.empty()) {  // a TOML literal string: the path as it is (an absolute path, as the key is case-relative)
       const std::string p = fs::absolute(restart).lexically_normal().string();
       if (p.find('\'') != std::string::npos) throw InputError("--restart " + restart + ": a path with a ' is not supported");

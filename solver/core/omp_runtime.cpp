@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
+#include "solver/core/error.hpp"
 #include "solver/core/parallel.hpp"  // parallel_min_items
 
 namespace tamale {
@@ -62,17 +64,17 @@ std::string omp_wait_policy_description() {
   return s + (ours ? " (tamale default)" : " (user)");
 }
 
-}  // namespace tamale
-
-namespace tamale {
-
-Index parallel_min_items() noexcept {
+Index parallel_min_items() {
   static const Index value = [] {
     const char* env = std::getenv("TAMALE_PARALLEL_MIN_ITEMS");
     if (!env || !*env) return kDefaultParallelMinItems;
     char* end = nullptr;
+    errno = 0;
     const long v = std::strtol(env, &end, 10);
-    return (end && *end == '\0' && v >= 0 && v <= (1L << 30)) ? static_cast<Index>(v) : kDefaultParallelMinItems;
+    if (errno != 0 || end == env || *end != '\0' || v < 0 || v > (1L << 30))
+      throw InputError(std::string("environment variable TAMALE_PARALLEL_MIN_ITEMS=") + env +
+                       ": expected a whole number of items from 0 to 1073741824");
+    return static_cast<Index>(v);
   }();
   return value;
 }

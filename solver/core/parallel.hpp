@@ -18,8 +18,9 @@ namespace tamale {
 /// 512, 100 us on two at 4096; scripts/bench). Serial and threaded execution visit the same colours and chunks in the
 /// same order, so results do not depend on this switch. Default 4096; the environment's TAMALE_PARALLEL_MIN_ITEMS
 /// (read once) overrides it: the test suite sets 512, so that its small meshes run threaded and their thread-count
-/// independence is checked (tests/CMakeLists.txt).
-Index parallel_min_items() noexcept;
+/// independence is checked (tests/CMakeLists.txt). A malformed value throws InputError on the first call, which
+/// programs make before any loop (the `tamale` CLI reports it as bad input, exit 2).
+Index parallel_min_items();
 inline constexpr Index kDefaultParallelMinItems = 4096;
 
 /// Calls body(e) for every element of the colouring (mesh/coloring.hpp's Coloring: num_colors(), size(c),

@@ -28,26 +28,6 @@ void run(const SolidKernelData& d, const SolidKernelParams& p, int num_colors, c
   });
 }
 
-template <bool UpdateState>
-void run_kind(const SolidKernelData& d, const SolidKernelParams& p, HourglassKind h, bool orthogonal, int num_colors,
-              const Index* offsets, const Index* elements, double dt) {
-  switch (h) {
-    case HourglassKind::Viscous:
-      orthogonal ? run<HourglassKind::Viscous, true, UpdateState>(d, p, num_colors, offsets, elements, dt)
-                 : run<HourglassKind::Viscous, false, UpdateState>(d, p, num_colors, offsets, elements, dt);
-      break;
-    case HourglassKind::Stiffness:
-      run<HourglassKind::Stiffness, true, UpdateState>(d, p, num_colors, offsets, elements, dt);
-      break;
-    case HourglassKind::None:
-      run<HourglassKind::None, false, UpdateState>(d, p, num_colors, offsets, elements, dt);
-      break;
-    case HourglassKind::AssumedStrain:
-      run<HourglassKind::AssumedStrain, true, UpdateState>(d, p, num_colors, offsets, elements, dt);
-      break;
-  }
-}
-
 template <bool Orthogonal>
 void run_gas_force(const GasKernelData& d, const GasKernelParams& p, int num_colors, const Index* offsets,
                    const Index* elements) {
@@ -61,15 +41,15 @@ void run_gas_force(const GasKernelData& d, const GasKernelParams& p, int num_col
 
 namespace tamale::TAMALE_SIMD_NS {
 
-int lanes() { return tamale::HWY_NAMESPACE::kPackLanes; }
-
 /// The solid elements of one block, every hourglass form (as dispatch_solid_block_scalar chooses them).
 void run_solid_block(const SolidKernelData& d, const SolidKernelParams& p, HourglassKind h, bool orthogonal,
                      bool update_state, int num_colors, const Index* offsets, const Index* elements, double dt) {
-  if (update_state)
-    tamale::HWY_NAMESPACE::run_kind<true>(d, p, h, orthogonal, num_colors, offsets, elements, dt);
-  else
-    tamale::HWY_NAMESPACE::run_kind<false>(d, p, h, orthogonal, num_colors, offsets, elements, dt);
+  with_hourglass_instance(h, orthogonal, [&]<HourglassKind H, bool Orthogonal>() {
+    if (update_state)
+      tamale::HWY_NAMESPACE::run<H, Orthogonal, true>(d, p, num_colors, offsets, elements, dt);
+    else
+      tamale::HWY_NAMESPACE::run<H, Orthogonal, false>(d, p, num_colors, offsets, elements, dt);
+  });
 }
 
 /// The gas Lagrange kernel of one block's n elements (no scatter: runs of the block's list, in any order).

@@ -17,7 +17,6 @@ namespace tamale {
 // The per-ISA entry points (lagrange/kernels_simd.cpp, one object per ISA).
 #define TAMALE_DECLARE_SIMD_KERNELS(ns)                                                                             \
   namespace ns {                                                                                                    \
-  int lanes();                                                                                                      \
   void run_solid_block(const SolidKernelData& d, const SolidKernelParams& p, HourglassKind h, bool orthogonal,    \
                        bool update_state, int num_colors, const Index* offsets, const Index* elements, double dt); \
   void run_gas_lagrange_block(const GasKernelData& d, const GasKernelParams& p, Index n, const Index* elements,     \

@@ -147,29 +147,38 @@ void run_solid_block_scalar(const SolidKernelData& d, const SolidBlock& b, doubl
   });
 }
 
-/// The solid elements of one block over one step: the vectorised kernel of the active instruction set where the
-/// block's hourglass form has one (lagrange/simd_dispatch.hpp), the scalar one otherwise. Chosen once per block,
-/// outside the element loop.
+/// Calls f.template operator()<H, Orthogonal>() with the kernel instance of a block's hourglass form, chosen once per
+/// block outside the element loop: the one place that says which shape basis each form takes (the stiffness and
+/// assumed-strain forms need the orthogonal one). Both the scalar and the vectorised dispatch go through it.
+template <class F>
+void with_hourglass_instance(HourglassKind h, bool orthogonal, F&& f) {
+  switch (h) {
+    case HourglassKind::Viscous:
+      orthogonal ? f.template operator()<HourglassKind::Viscous, true>()
+                 : f.template operator()<HourglassKind::Viscous, false>();
+      break;
+    case HourglassKind::Stiffness:
+      f.template operator()<HourglassKind::Stiffness, true>();
+      break;
+    case HourglassKind::None:
+      f.template operator()<HourglassKind::None, false>();
+      break;
+    case HourglassKind::AssumedStrain:
+      f.template operator()<HourglassKind::AssumedStrain, true>();
+      break;
+  }
+}
+
+/// The solid elements of one block over one step: the vectorised kernel of the active instruction set
+/// (lagrange/simd_dispatch.hpp), or the scalar one.
 template <bool UpdateState>
 void dispatch_solid_block(const SolidKernelData& d, const SolidBlock& b, double dt);
 
 template <bool UpdateState>
 void dispatch_solid_block_scalar(const SolidKernelData& d, const SolidBlock& b, double dt) {
-  switch (b.hourglass) {
-    case HourglassKind::Viscous:
-      b.hourglass_orthogonal ? run_solid_block_scalar<HourglassKind::Viscous, true, UpdateState>(d, b, dt)
-                             : run_solid_block_scalar<HourglassKind::Viscous, false, UpdateState>(d, b, dt);
-      break;
-    case HourglassKind::Stiffness:
-      run_solid_block_scalar<HourglassKind::Stiffness, true, UpdateState>(d, b, dt);
-      break;
-    case HourglassKind::None:
-      run_solid_block_scalar<HourglassKind::None, false, UpdateState>(d, b, dt);
-      break;
-    case HourglassKind::AssumedStrain:
-      run_solid_block_scalar<HourglassKind::AssumedStrain, true, UpdateState>(d, b, dt);
-      break;
-  }
+  with_hourglass_instance(b.hourglass, b.hourglass_orthogonal, [&]<HourglassKind H, bool Orthogonal>() {
+    run_solid_block_scalar<H, Orthogonal, UpdateState>(d, b, dt);
+  });
 }
 
 }  // namespace tamale

@@ -77,6 +77,9 @@ TEST(Cli, UsageAndInputErrorsExitTwo) {
   EXPECT_NE(out.find("TAMALE_SIMD"), std::string::npos) << out;
   EXPECT_NE(out.find("'avx3'"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(scratch("bad") / "run.json"));
+  EXPECT_EQ(run("run " + kCase + " -o " + scratch("bad").string(), &out, "TAMALE_PARALLEL_MIN_ITEMS=4k"), 2);
+  EXPECT_NE(out.find("TAMALE_PARALLEL_MIN_ITEMS=4k"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(scratch("bad") / "run.json"));
 }
 
 TEST(Cli, MeshCommandWritesTheBladeAndReportsQuality) {
