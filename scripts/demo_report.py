@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Assembles out/demo/report.md from the run directories and tamale-post's JSON (no analysis of its own).
 
-    demo_report.py OUT WALL_S FIG_S [VACUUM_S PASSAGE_S [FLOW_S]]
+    demo_report.py OUT WALL_S FIG_S [RUNS_S]
+
+RUNS_S: the wall time of the pool of runs (scripts/demo runs them DEMO_JOBS at a time); each run's own wall time
+comes from its run.json and is listed in the report.
 
 Works with whatever runs scripts/demo made: the short demo (bending and torsion impulses at 0 and 20,000 rpm) or the full study
 (DEMO_FULL=1: bending and torsion impulses at 0, 10,000, 20,000 rpm and both hourglass forms). A table whose runs are
@@ -13,8 +16,7 @@ from pathlib import Path
 
 out = Path(sys.argv[1])
 wall_s, fig_s = sys.argv[2], sys.argv[3]
-vacuum_s, passage_s = (sys.argv[4], sys.argv[5]) if len(sys.argv) > 5 else (None, None)
-flow_s = sys.argv[6] if len(sys.argv) > 6 else None
+runs_s = sys.argv[4] if len(sys.argv) > 4 else None
 PAPER_T2 = {0: (1110, 10, 2590, 30), 10000: (1160, 31, 2610, 35), 20000: (1310, 13, 2670, 21)}
 PAPER_T3 = {"leading_edge": 0.0059, "midchord": 0.0036, "trailing_edge": 0.0008}
 PAPER_ZETA_V = {"bending": 0.00207, "torsion": 0.0210}  # 20,000 rpm
@@ -58,11 +60,10 @@ lines = ["# tamale demo: the reference blade in vacuum and the steady passage fl
 if vacuum:
     first = load(out / vacuum[0] / "run.json")
     timing = f"total wall time {wall_s} s"
-    if vacuum_s is not None:
-        timing += f" (blade runs {vacuum_s} s, passage {passage_s} s, " + (f"in-flow pair {flow_s} s, " if flow_s else "") + \
-            f"figures {fig_s} s)"
+    if runs_s is not None:
+        timing += f" (the runs {runs_s} s, the analysis and figures {fig_s} s)"
     else:
-        timing += f" (figures {fig_s} s)"
+        timing += f" (the analysis and figures {fig_s} s)"
     lines += [f"tamale {first['version']}; case `{first['case_file']}` (sha256 `{first['case_sha256'][:16]}…`); "
               f"mesh {first['mesh']['elements']} hexahedra, {first['mesh']['nodes']} nodes; {timing}.", ""]
     def end_ms(v):
@@ -186,6 +187,16 @@ if pair.exists():
                   f"| {m['name']}: ζ_a, energy the air takes (interface work) | | {v('zeta_aero_interface_work')} |"]
     lines += ["", f"In-flow run: {fj['mesh']['elements']} hexahedra (blade and air), {fj['steps']} steps after the "
               f"impulse, {fj['wall_time_s']:.0f} s wall. Figures 7-13 of the pair: `figures-flow/`.", ""]
+
+timed = [(d.name, load(d / "run.json")) for d in sorted(out.iterdir()) if (d / "run.json").exists()]
+if timed:
+    lines += ["## Wall time of each run", "",
+              "One thread each, DEMO_JOBS at a time, longest first (scripts/demo).", "",
+              "| run | case | elements | wall time [s] |", "|---|---|---|---|"]
+    for name, j in sorted(timed, key=lambda t: -float(t[1].get("wall_time_s", 0))):
+        lines.append(f"| {name} | {Path(j.get('case_file', '')).name} | {j.get('mesh', {}).get('elements', 'n/a')} | "
+                     f"{fmt(j.get('wall_time_s'), '.1f')} |")
+    lines.append("")
 
 md = sorted(out.glob("modes_*.md"))
 if md:
