@@ -240,9 +240,7 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       sy += yl[n] + yr[n];
       sz += zl[n] + zr[n];
     }
-    hex8::Geometry g;
-    hex8::compute_geometry<false>(x, y, z, g);
-    const double dv = g.volume;  // > 0: the face moved out of the left element, which gains this volume
+    const double dv = hex8::volume(x, y, z);  // > 0: the face moved out of the left element, which gains this volume
     double px = 0.125 * sx, py = 0.125 * sy, pz = 0.125 * sz;
     double rho_f, e_f;
     auto reconstruct = [&](Index o, double qx, double qy, double qz) {
@@ -310,11 +308,9 @@ bool Remapper::remap(const double* xl, const double* yl, const double* zl, const
       y[i] = yr[nd[i]];
       z[i] = zr[nd[i]];
     }
-    hex8::Geometry g;
-    hex8::compute_geometry<false>(x, y, z, g);
     new_mass_[e] = m;
     new_energy_[e] = me / m;
-    new_volume_[e] = g.volume;
+    new_volume_[e] = hex8::volume(x, y, z);
   });
   for (Index e : elements_)
     if (!(new_mass_[e] > 0.0) || !(new_volume_[e] > 0.0) || !(new_energy_[e] > 0.0) || !std::isfinite(new_energy_[e])) {

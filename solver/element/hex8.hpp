@@ -103,6 +103,32 @@ template <bool WithFaceArea = true, class T>
     g.max_face_area = 0.0;
 }
 
+/// The exact trilinear volume alone, for where only the volume is wanted (the remap's swept-face and relaxed volumes,
+/// ale/advect.cpp): V = ∮_S (x − x̄) n_x dS (the divergence theorem with the field x − x̄), i.e. Σ_I (x_I − x̄) B_xI with
+/// the x components of compute_geometry's face integrals, a third of its cross products. Equal to compute_geometry's
+/// volume (the mean of the x, y and z forms) to round-off.
+template <class T>
+[[gnu::always_inline]] inline T volume(const NodalT<T>& x, const NodalT<T>& y, const NodalT<T>& z) noexcept {
+  T xm = 0.0;
+  for (int i = 0; i < 8; ++i) xm += x[i];
+  xm *= 0.125;
+  constexpr double third = 1.0 / 3.0;
+  T v = 0.0;
+  for (const auto& f : kFaces) {
+    const int p0 = f[0], p1 = f[1], p2 = f[2], p3 = f[3];
+    const T dy02 = y[p2] - y[p0], dy13 = y[p3] - y[p1];
+    const T dz02 = z[p2] - z[p0], dz13 = z[p3] - z[p1];
+    const T ay = 0.25 * (dy02 - dy13), az = 0.25 * (dz02 - dz13);
+    const T cy = 0.25 * (dy02 + dy13), cz = 0.25 * (dz02 + dz13);
+    const T qy = 0.25 * (y[p0] - y[p1] + y[p2] - y[p3]);
+    const T qz = 0.25 * (z[p0] - z[p1] + z[p2] - z[p3]);
+    const T Ax = ay * cz - az * cy, abx = ay * qz - az * qy, bcx = qy * cz - qz * cy;  // x of a×c, a×b, b×c
+    const T Px = third * (abx + bcx), Mx = third * (abx - bcx);
+    v += (x[p0] - xm) * (Ax - Px) + (x[p1] - xm) * (Ax + Mx) + (x[p2] - xm) * (Ax + Px) + (x[p3] - xm) * (Ax - Mx);
+  }
+  return v;
+}
+
 /// Characteristic length of the Lagrangian time-step limit (paper p. 5): volume over the largest face area.
 template <class T>
 inline T characteristic_length(const GeometryT<T>& g) noexcept {

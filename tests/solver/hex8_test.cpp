@@ -99,6 +99,40 @@ TEST(Hex8, FaceIntegralsMatchGaussQuadratureOnDistortedElements) {
   }
 }
 
+// hex8::volume (the x form alone) against the Gauss integral and compute_geometry's volume, on distorted elements and
+// on the thin slab a face sweeps in one remap step (ale/advect.cpp): there the volume is 1e-6 of the face's size cubed,
+// so round-off relative to that size shows.
+TEST(Hex8, VolumeAloneMatchesGaussQuadratureAndTheFullGeometry) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const Element e = distorted(seed, 0.3);
+    double v_ref, b[8][3];
+    gauss_reference(e, v_ref, b);
+    hex8::Geometry g;
+    hex8::compute_geometry(e.x, e.y, e.z, g);
+    EXPECT_NEAR(hex8::volume(e.x, e.y, e.z), v_ref, 1e-13 * v_ref);
+    EXPECT_NEAR(hex8::volume(e.x, e.y, e.z), g.volume, 1e-14 * v_ref);
+  }
+  for (unsigned seed = 1; seed <= 20; ++seed) {  // a warped face (5 % of its size out of plane) swept by 1e-6 of it
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-0.05, 0.05), w(0.5e-6, 1.5e-6);
+    Element e;
+    const double sx = 0.3 * u(rng), sy = 0.3 * u(rng);  // the sweep's tangential part
+    for (int j = 0; j < 4; ++j) {
+      const double fx = kRef[j][0] + u(rng), fy = kRef[j][1] + u(rng), fz = u(rng);
+      e.x[j] = fx, e.y[j] = fy, e.z[j] = fz;
+      const double d = w(rng);
+      e.x[4 + j] = fx + sx * d, e.y[4 + j] = fy + sy * d, e.z[4 + j] = fz + d;
+    }
+    double v_ref, b[8][3];
+    gauss_reference(e, v_ref, b);
+    hex8::Geometry g;
+    hex8::compute_geometry(e.x, e.y, e.z, g);
+    EXPECT_GT(v_ref, 0.0);
+    EXPECT_NEAR(hex8::volume(e.x, e.y, e.z), v_ref, 1e-8 * v_ref) << "seed " << seed;
+    EXPECT_NEAR(hex8::volume(e.x, e.y, e.z), g.volume, 1e-8 * v_ref) << "seed " << seed;
+  }
+}
+
 TEST(Hex8, BVectorsReproduceLinearFieldsAndTranslations) {
   const Element e = distorted(7, 0.3);
   hex8::Geometry g;
