@@ -3,6 +3,7 @@
 #include "solver/fsi/slide_surface.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,15 @@ struct Corners {
 };
 
 // Closest point of the bilinear patch to q, (ξ, η) clamped to the face; Gauss–Newton from (ξ, η). Returns the distance.
+// It stops when a step moves (ξ, η) by less than kParametricTolerance in sum. Round-off bounds what is reachable: q − x(ξ)
+// is a difference of coordinates of ~0.1 m (a ulp 1.4e-17 m) over a face of ~1 mm, so ξ jitters by ~1e-14 from one
+// iteration to the next; a tolerance below that (it was 1e-15) never met, and 41 % of the calls of an in-flow run ran
+// all 30 iterations (2.9 per call on average now, against 15.6; positions the same to 1e-10 of the tip motion).
+constexpr double kParametricTolerance = 1e-12;
+// The iterative solve of K λ = −g (correct_velocity): relative residual 1e-14 (λ to round-off of its largest row), at
+// most 50 iterations before the sparse LU takes over.
+constexpr double kIterativeTolerance = 1e-14;
+constexpr int kIterativeMaxIterations = 50;
 double closest_point(const Corners& c, const double (&q)[3], double& xi, double& eta) noexcept {
   for (int it = 0; it < 30; ++it) {
     double phi[4];
@@ -52,7 +62,7 @@ double closest_point(const Corners& c, const double (&q)[3], double& xi, double&
     const double moved = std::fabs(nxi - xi) + std::fabs(neta - eta);
     xi = nxi;
     eta = neta;
-    if (moved < 1e-15) break;
+    if (moved < kParametricTolerance) break;
   }
   xi = snap(xi);
   eta = snap(eta);
@@ -101,6 +111,9 @@ struct SlideSurface::Impl {
   Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
   std::vector<int> pattern_outer, pattern_inner;
   bool analysed = false;
+  Eigen::BiCGSTAB<Eigen::SparseMatrix<double>, Eigen::DiagonalPreconditioner<double>> iterative;
+  long direct_solves = 0;  ///< steps the iterative solve left to the LU
+  bool iterative_solve = true;
   Eigen::VectorXd rhs, sol;
   double work_master = 0, work_slave = 0, impulse_norm = 0;
   std::array<double, 3> impulse_sum{0, 0, 0};
@@ -230,6 +243,7 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.tolerance = spec.tolerance;
+  m.iterative_solve = spec.iterative_solve;
   // Every involved node, local numbering.
   std::vector<Index> all;
   for (const auto& side : spec.sides) {
@@ -330,6 +344,10 @@ SlideSurface::~SlideSurface() = default;
 SlideSurface::SlideSurface(SlideSurface&&) noexcept = default;
 SlideSurface& SlideSurface::operator=(SlideSurface&&) noexcept = default;
 
+// GCC 12 sees a null outer-index pointer on a path Eigen's BiCGSTAB::compute cannot take (K is compressed and sized
+// above): a false -Wnull-dereference from the inlined Eigen headers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 bool SlideSurface::correct_velocity(const double* x, const double* y, const double* z, const double* v0x, const double* v0y,
                                   const double* v0z, double* vx, double* vy, double* vz, const MobilityFn& mobility) {
   Impl& m = *impl_;
@@ -376,23 +394,40 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
     k.resize(static_cast<int>(nr), static_cast<int>(nr));
     k.setFromTriplets(m.triplets.begin(), m.triplets.end());
     k.makeCompressed();
-    const int cols = static_cast<int>(k.cols()), nnz = static_cast<int>(k.nonZeros());
-    const bool same = m.analysed && m.pattern_outer.size() == static_cast<std::size_t>(cols) + 1 &&
-                      m.pattern_inner.size() == static_cast<std::size_t>(nnz) &&
-                      std::equal(m.pattern_outer.begin(), m.pattern_outer.end(), k.outerIndexPtr()) &&
-                      std::equal(m.pattern_inner.begin(), m.pattern_inner.end(), k.innerIndexPtr());
-    if (!same) {
-      m.lu.analyzePattern(k);
-      m.pattern_outer.assign(k.outerIndexPtr(), k.outerIndexPtr() + cols + 1);
-      m.pattern_inner.assign(k.innerIndexPtr(), k.innerIndexPtr() + nnz);
-      m.analysed = true;
-    }
-    m.lu.factorize(k);
-    if (m.lu.info() != Eigen::Success) return false;
     m.rhs.resize(static_cast<Eigen::Index>(nr));
     for (std::size_t r = 0; r < nr; ++r) m.rhs[static_cast<Eigen::Index>(r)] = -m.g[r];
-    m.sol = m.lu.solve(m.rhs);
-    if (m.lu.info() != Eigen::Success) return false;
+    // K is nearly diagonal where light slaves (the air's nodes) lie on heavy masters (the blade's): a row's diagonal
+    // holds its slave's mobility, 1/m_air, its off-diagonals only the shared masters', 1/m_steel. A Jacobi-
+    // preconditioned BiCGSTAB (K is not symmetric: the Coriolis coupling of the mobility) then reaches round-off in a
+    // few iterations, where the sparse LU cost a quarter of a subcycled in-flow step. If it does not converge (heavy
+    // slaves, a stiff coupling), the sparse LU solves it; the LU's ordering and symbolic analysis are redone only when
+    // K's pattern changes.
+    bool solved = false;
+    if (m.iterative_solve) {
+      m.iterative.setTolerance(kIterativeTolerance);
+      m.iterative.setMaxIterations(kIterativeMaxIterations);
+      m.iterative.compute(k);
+      if (m.iterative.info() == Eigen::Success) m.sol = m.iterative.solve(m.rhs);
+      solved = m.iterative.info() == Eigen::Success && m.sol.allFinite();
+    }
+    if (!solved) {
+      const int cols = static_cast<int>(k.cols()), nnz = static_cast<int>(k.nonZeros());
+      const bool same = m.analysed && m.pattern_outer.size() == static_cast<std::size_t>(cols) + 1 &&
+                        m.pattern_inner.size() == static_cast<std::size_t>(nnz) &&
+                        std::equal(m.pattern_outer.begin(), m.pattern_outer.end(), k.outerIndexPtr()) &&
+                        std::equal(m.pattern_inner.begin(), m.pattern_inner.end(), k.innerIndexPtr());
+      if (!same) {
+        m.lu.analyzePattern(k);
+        m.pattern_outer.assign(k.outerIndexPtr(), k.outerIndexPtr() + cols + 1);
+        m.pattern_inner.assign(k.innerIndexPtr(), k.innerIndexPtr() + nnz);
+        m.analysed = true;
+      }
+      m.lu.factorize(k);
+      if (m.lu.info() != Eigen::Success) return false;
+      m.sol = m.lu.solve(m.rhs);
+      if (m.lu.info() != Eigen::Success) return false;
+      ++m.direct_solves;
+    }
     for (std::size_t r = 0; r < nr; ++r) m.lambda[r] = m.sol[static_cast<Eigen::Index>(r)];
   }
   // Impulses p_k = Σ_r c_rk λ_r n_r, velocities u += B p, and their work.
@@ -420,6 +455,8 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
   }
   return true;
 }
+
+#pragma GCC diagnostic pop
 
 bool SlideSurface::close_slave_gaps(const double* x, const double* y, const double* z, double* vx, double* vy,
                                     double* vz, const MobilityFn& mobility, double* rx, double* ry, double* rz,
@@ -548,6 +585,7 @@ double SlideSurface::last_master_work() const { return impl_->work_master; }
 double SlideSurface::last_slave_work() const { return impl_->work_slave; }
 std::array<double, 3> SlideSurface::last_impulse_sum() const { return impl_->impulse_sum; }
 double SlideSurface::last_master_impulse_norm() const { return impl_->impulse_norm; }
+long SlideSurface::direct_solves() const { return impl_->direct_solves; }
 
 std::vector<double>* SlideSurface::restart_state() {
   Impl& m = *impl_;

@@ -40,6 +40,9 @@ struct SlideSurfaceSide {
 struct SlideSurfaceSpec {
   std::vector<SlideSurfaceSide> sides;  ///< the first side a slave is listed in places it (position projection)
   double tolerance = 1e-6;              ///< largest distance of a slave from its master surface at the start [m]
+  /// Solve the coupled rows iteratively first (Jacobi-preconditioned BiCGSTAB, the sparse LU when it does not
+  /// converge); false: always the sparse LU (tests compare the two).
+  bool iterative_solve = true;
 };
 
 /// Bilinear shape functions of a master face with corners (−1,−1), (1,−1), (1,1), (−1,1) (hex8::kFaces order) at
@@ -125,6 +128,8 @@ class SlideSurface final : public NodeConstraint {
   std::array<double, 3> last_impulse_sum() const;
   /// Σ |impulse| on the masters (scale for the above) [kg m/s].
   double last_master_impulse_norm() const;
+  /// Solves of coupled rows the sparse LU did (the iterative solve did not converge, or spec.iterative_solve false).
+  long direct_solves() const;
 
   /// Restart: the tracked points of every row (face, ξ, η), packed; unpacked (and checked) after a load.
   std::vector<double>* restart_state() override;

@@ -136,6 +136,57 @@ TEST(SlideSurface, NonCoincidentSlavesMeetTheConstraintAndExchangeMomentumExactl
   EXPECT_GT(s.last_master_impulse_norm(), 0.0);
 }
 
+// The coupled rows' system K λ = −g solved iteratively (the default) and by the sparse LU gives the same velocities
+// to round-off, on the warped patch with light slaves on heavy masters (the air on the blade: the iterative solve
+// converges, no LU) and with slaves 100 times heavier than their masters, in the rotating frame (K not symmetric).
+TEST(SlideSurface, IterativeSolveMatchesTheSparseLu) {
+  for (const double slave_mass : {0.01, 500.0}) {
+    Patch p;
+    p.z = {0, 0.1, 0, 0.05, -0.1, 0.02};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.05, 0.95);
+    for (int k = 0; k < 12; ++k) {
+      const double px = 2 * u(rng), py = u(rng);
+      const int f = px < 1 ? 0 : 1;
+      const double xi = (px - f) * 2 - 1, eta = py * 2 - 1;
+      const int q[2][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}};
+      const double phi[4] = {0.25 * (1 - xi) * (1 - eta), 0.25 * (1 + xi) * (1 - eta), 0.25 * (1 + xi) * (1 + eta),
+                             0.25 * (1 - xi) * (1 + eta)};
+      double pz = 0;
+      for (int j = 0; j < 4; ++j) pz += phi[j] * p.z[q[f][j]];
+      p.add_slave(px, py, pz);
+    }
+    const std::size_t nn = p.x.size();
+    std::vector<double> mass(nn), vx(nn), vy(nn), vz(nn);
+    std::uniform_real_distribution<double> v(-1, 1);
+    for (std::size_t i = 0; i < nn; ++i) {
+      mass[i] = i < 6 ? 5.0 : slave_mass;
+      vx[i] = v(rng);
+      vy[i] = v(rng);
+      vz[i] = v(rng);
+    }
+    std::vector<double> out[2][3];
+    long direct[2] = {0, 0};
+    for (int solver = 0; solver < 2; ++solver) {
+      tamale::SlideSurfaceSpec spec = p.spec;
+      spec.iterative_solve = solver == 0;
+      tamale::SlideSurface s(spec, p.x.data(), p.y.data(), p.z.data());
+      std::vector<double> wx = vx, wy = vy, wz = vz;
+      ASSERT_TRUE(s.correct_velocity(p.x.data(), p.y.data(), p.z.data(), vx.data(), vy.data(), vz.data(), wx.data(),
+                                     wy.data(), wz.data(), free_nodes(mass, 0.05)));
+      out[solver][0] = wx, out[solver][1] = wy, out[solver][2] = wz;
+      direct[solver] = s.direct_solves();
+    }
+    EXPECT_EQ(direct[1], 1);  // the LU path solved it
+    if (slave_mass < 1.0) {
+      EXPECT_EQ(direct[0], 0) << "light slaves: the iterative solve converges";
+    }
+    for (int d = 0; d < 3; ++d)
+      for (std::size_t i = 0; i < nn; ++i)
+        EXPECT_NEAR(out[0][d][i], out[1][d][i], 1e-13) << "slave mass " << slave_mass << ", node " << i << ", axis " << d;
+  }
+}
+
 TEST(SlideSurface, ImpulsesDoNoNetWorkInTheRotatingFrame) {
   // A slave on a master face, both moving tangentially with equal normal velocity (the constraint holds at t^n); a
   // large normal load on the slave (a supported pressure or centrifugal force) and the time-centred Coriolis solve at
