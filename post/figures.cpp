@@ -64,6 +64,7 @@ struct Run {
   Medium medium = Medium::vacuum;
   std::string case_hash;
   double hourglass_q = std::numeric_limits<double>::quiet_NaN();
+  std::string hourglass;            ///< run.json structure.hourglass: "viscous", "stiffness", "assumed_strain" or ""
   bool gas_only = false;            ///< a flow run (run.json "kind": "flow") without the blade response column
   FlowSet flow_set = FlowSet::other;
   bool mesh_has_blade = true;       ///< run.json mesh.blocks names a "blade" block (or does not list blocks)
@@ -200,6 +201,7 @@ Run load_run(const fs::path& dir, std::size_t index, const FigureOptions& option
     run.impulse = normalise_impulse((*i)["mode"].get<std::string>());
   if (auto it = meta.find("hourglass_q"); it != meta.end()) run.hourglass_q = run.series->metadata_number("hourglass_q");
   else if (auto v = number_of(find_key(run_json, "hourglass_q"))) run.hourglass_q = *v;
+  if (const auto* j = find_key(run_json, "hourglass"); j && j->is_string()) run.hourglass = j->get<std::string>();
   for (const char* key : {"case_sha256", "case_hash", "sha256"})
     if (const auto* j = find_key(run_json, key); j && j->is_string()) {
       run.case_hash = j->get<std::string>();
@@ -670,12 +672,13 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
   }
 
   // Figs. 7-13: each in-flow run paired with the vacuum run of the same impulse mode and speed (then the nearest
-  // speed). Pairs of the same impulse after the first (e.g. the reduced hourglass damping case) get their own numbers.
+  // speed) and the same hourglass form (an assumed-strain flow run is not drawn against a viscous vacuum run). Pairs of
+  // the same impulse after the first (e.g. the reduced hourglass damping case) get their own numbers.
   std::map<std::string, int> seen;
   for (const Run* fl : flow) {
     const Run* vac = nullptr;
     for (const Run* v : vacuum)
-      if (v->impulse == fl->impulse &&
+      if (v->impulse == fl->impulse && v->hourglass == fl->hourglass &&
           (!vac || std::abs(v->rpm - fl->rpm) < std::abs(vac->rpm - fl->rpm) ||
            (std::abs(v->rpm - fl->rpm) == std::abs(vac->rpm - fl->rpm) && std::isfinite(fl->hourglass_q) &&
             v->hourglass_q == fl->hourglass_q)))
@@ -693,7 +696,10 @@ std::vector<FigureRecord> write_figures(const std::vector<fs::path>& runs, const
     const std::string suffix = repeat > 0 && imp != "both" ? "_" + std::to_string(repeat + 1) : "";
     const std::string tag = (imp.empty() ? std::string("impulse") : imp) + suffix;
     std::string extra;
-    if (std::isfinite(fl->hourglass_q)) extra = ", Q_hg = " + fmt("%.3g", fl->hourglass_q);
+    // Q_hg scales eq. (15) and the stiffness form; the assumed-strain element has no coefficient.
+    if (fl->hourglass == "assumed_strain") extra = ", assumed-strain element";
+    else if (std::isfinite(fl->hourglass_q)) extra = ", Q_hg = " + fmt("%.3g", fl->hourglass_q);
+    if (fl->hourglass == "stiffness") extra += " (stiffness form)";
     if (fl->less_baseline) extra += ", in flow less the unimpulsed baseline";
     if (before_no) {
       const std::string cap = "Tip leading-edge displacement for " + impulse_text(imp) + extra +

@@ -203,3 +203,41 @@ TEST(FigureModeOptions, BaselineIsTakenOutOfTheFlowRunAsDampingDoes) {
   EXPECT_NE(fig07.caption.find("ζ_a = " + g4(d.modes[0].zeta_aero) + " "), std::string::npos) << fig07.caption;
   for (const auto& r : recs) EXPECT_NE(r.file, "fig_interface_work_bending.png");  // n/a less a baseline
 }
+
+// A flow run is drawn against the vacuum run of its own hourglass form (run.json structure.hourglass): given a viscous
+// and an assumed-strain vacuum run of the same impulse and speed, in either order, the assumed-strain flow run's Fig. 7
+// pairs with the assumed-strain one (its ζ_a is that pair's) and its caption names the element, not a Q_hg it ignores.
+TEST(FigureModeOptions, FlowRunPairsWithTheVacuumRunOfItsHourglassForm) {
+  const fs::path root = scratch("runs_forms");
+  synthetic::Coupled flow;
+  flow.modes = {{1310, 0.0005, 0.0013, 3.0e-4, 1.2e4}};
+  synthetic::SyntheticSignal vac_as, vac_viscous;
+  vac_as.modes = {{1310, 0.0005, 3.0e-4}};
+  vac_viscous.modes = {{1310, 0.008, 3.0e-4}};
+  write_history(root / "vacuum_as", vac_as.series(), "vacuum");
+  write_history(root / "vacuum_viscous", vac_viscous.series(), "vacuum");
+  write_history(root / "flow_as", flow.series(), "flow");
+  const auto form = [](const fs::path& d, const std::string& h) {
+    std::ofstream(d / "run.json") << R"({"parameters": {"structure": {"hourglass": ")" << h
+                                  << R"(", "hourglass_q": 0.1}}})" << "\n";
+  };
+  form(root / "vacuum_as", "assumed_strain");
+  form(root / "vacuum_viscous", "viscous");
+  form(root / "flow_as", "assumed_strain");
+  FigureOptions o = small();
+  o.analysis.names = {"bending"};
+  o.analysis.peaks.max_modes = 1;
+  const DampingReport d = analyse_damping(read_series(root / "vacuum_as"), read_series(root / "flow_as"), o.analysis);
+  const DampingReport wrong =
+      analyse_damping(read_series(root / "vacuum_viscous"), read_series(root / "flow_as"), o.analysis);
+  ASSERT_EQ(d.modes.size(), 1U);
+  ASSERT_GT(std::abs(d.modes[0].zeta_aero - wrong.modes[0].zeta_aero), 0.001);  // the pairing shows in ζ_a
+  for (const auto& order : {std::vector<fs::path>{root / "vacuum_viscous", root / "vacuum_as", root / "flow_as"},
+                            std::vector<fs::path>{root / "vacuum_as", root / "vacuum_viscous", root / "flow_as"}}) {
+    const auto recs = write_figures(order, scratch("out_forms"), o);
+    const FigureRecord& fig07 = record(recs, "fig07_bending_envelope_fit.png");
+    EXPECT_NE(fig07.caption.find("assumed-strain element"), std::string::npos) << fig07.caption;
+    EXPECT_EQ(fig07.caption.find("Q_hg"), std::string::npos) << fig07.caption;
+    EXPECT_NE(fig07.caption.find("ζ_a = " + g4(d.modes[0].zeta_aero) + " "), std::string::npos) << fig07.caption;
+  }
+}
