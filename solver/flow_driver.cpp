@@ -850,7 +850,8 @@ RunSummary FlowStudy::finish_outputs(RunOutputs& o, const Progress& progress, bo
     const LagrangeSolver& sv = *solver_;
     run_json["coupled"] = {
         {"slide_surface", {{"rows", slide_->rows()}, {"slaves", slide_->slave_nodes().size()},
-                           {"masters", slide_->master_nodes().size()}, {"tolerance_m", flow_.fsi_tolerance}}},
+                           {"masters", slide_->master_nodes().size()}, {"tolerance_m", flow_.fsi_tolerance},
+                           {"direct_solves", slide_->direct_solves()}}},  // the steps the iterative solve left to the LU
         {"blade_locked", flow_.lock_blade},
         {"subcycle", sv.subcycling()},
         {"substeps", sv.last_substeps()},

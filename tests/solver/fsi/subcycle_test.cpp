@@ -115,6 +115,8 @@ TEST(Subcycling, ClosedPassageConservesEnergyAndExchangesNormalMomentumExactly) 
   EXPECT_GT(impulse, 1e-4);
   EXPECT_LT(worst, 1e-12 * air);
   EXPECT_LT(worst_p, 1e-13);
+  // The air's light slaves on the steel blade keep K nearly diagonal: the iterative solve never leaves it to the LU.
+  EXPECT_EQ(c["coupled"]["slide_surface"]["direct_solves"].get<long>(), 0);
 }
 
 // The coarse passage in through-flow at 20,000 rpm (rotation, hub slaves on the slip wall, open boundaries): the

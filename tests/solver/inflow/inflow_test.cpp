@@ -247,6 +247,7 @@ void subcycled_the_blade_is_not_struck_once_per_air_step(const InFlowRun& r) {
   std::printf("unimpulsed blade, 3.5 ms: hourglass work %.3e J subcycled, %.3e J common step; energy balance %.1e J\n",
               heat_s, heat_b, balance);
   EXPECT_GT(run_json(s)["coupled"]["substeps"].get<int>(), 10);
+  EXPECT_EQ(run_json(s)["coupled"]["slide_surface"]["direct_solves"].get<long>(), 0);  // K solved iteratively throughout
   EXPECT_LT(heat_s, 3.0 * heat_b);
   EXPECT_LT(std::fabs(balance), 1e-10);
 }
