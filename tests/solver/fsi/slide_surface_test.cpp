@@ -33,6 +33,24 @@ struct Patch {
   }
 };
 
+// Warps the patch's faces and adds `count` slaves at random points of the bilinear surface (z interpolated on the
+// face each falls in).
+void add_warped_slaves(Patch& p, std::mt19937& rng, int count) {
+  p.z = {0, 0.1, 0, 0.05, -0.1, 0.02};
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  for (int k = 0; k < count; ++k) {
+    const double px = 2 * u(rng), py = u(rng);
+    const int f = px < 1 ? 0 : 1;
+    const double xi = (px - f) * 2 - 1, eta = py * 2 - 1;
+    const int q[2][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}};
+    const double phi[4] = {0.25 * (1 - xi) * (1 - eta), 0.25 * (1 + xi) * (1 - eta), 0.25 * (1 + xi) * (1 + eta),
+                           0.25 * (1 - xi) * (1 + eta)};
+    double pz = 0;
+    for (int j = 0; j < 4; ++j) pz += phi[j] * p.z[q[f][j]];
+    p.add_slave(px, py, pz);
+  }
+}
+
 // Mobility of free nodes of mass m: (I + cJ)⁻¹ / m, J v = ẑ × v (rotating_frame.hpp); c = 0 without rotation.
 tamale::MobilityFn free_nodes(const std::vector<double>& mass, double c) {
   return [&mass, c](Index k, double (&b)[9]) {
@@ -73,22 +91,8 @@ TEST(SlideSurface, CoincidentPairMovesAsOneBodyNormalToTheSurface) {
 
 TEST(SlideSurface, NonCoincidentSlavesMeetTheConstraintAndExchangeMomentumExactly) {
   Patch p;
-  p.z = {0, 0.1, 0, 0.05, -0.1, 0.02};  // warped faces
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0.05, 0.95);
-  std::vector<Index> slaves;
-  for (int k = 0; k < 9; ++k) {
-    const double px = 2 * u(rng), py = u(rng);
-    // place on the bilinear surface: interpolate z on the face it falls in
-    const int f = px < 1 ? 0 : 1;
-    const double xi = (px - f) * 2 - 1, eta = py * 2 - 1;
-    const int q[2][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}};
-    const double phi[4] = {0.25 * (1 - xi) * (1 - eta), 0.25 * (1 + xi) * (1 - eta), 0.25 * (1 + xi) * (1 + eta),
-                           0.25 * (1 - xi) * (1 + eta)};
-    double pz = 0;
-    for (int j = 0; j < 4; ++j) pz += phi[j] * p.z[q[f][j]];
-    slaves.push_back(p.add_slave(px, py, pz));
-  }
+  add_warped_slaves(p, rng, 9);
   tamale::SlideSurface s(p.spec, p.x.data(), p.y.data(), p.z.data());
   const std::size_t nn = p.x.size();
   std::vector<double> mass(nn), vx(nn), vy(nn), vz(nn);
@@ -142,20 +146,8 @@ TEST(SlideSurface, NonCoincidentSlavesMeetTheConstraintAndExchangeMomentumExactl
 TEST(SlideSurface, IterativeSolveMatchesTheSparseLu) {
   for (const double slave_mass : {0.01, 500.0}) {
     Patch p;
-    p.z = {0, 0.1, 0, 0.05, -0.1, 0.02};
     std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(0.05, 0.95);
-    for (int k = 0; k < 12; ++k) {
-      const double px = 2 * u(rng), py = u(rng);
-      const int f = px < 1 ? 0 : 1;
-      const double xi = (px - f) * 2 - 1, eta = py * 2 - 1;
-      const int q[2][4] = {{0, 1, 4, 3}, {1, 2, 5, 4}};
-      const double phi[4] = {0.25 * (1 - xi) * (1 - eta), 0.25 * (1 + xi) * (1 - eta), 0.25 * (1 + xi) * (1 + eta),
-                             0.25 * (1 - xi) * (1 + eta)};
-      double pz = 0;
-      for (int j = 0; j < 4; ++j) pz += phi[j] * p.z[q[f][j]];
-      p.add_slave(px, py, pz);
-    }
+    add_warped_slaves(p, rng, 12);
     const std::size_t nn = p.x.size();
     std::vector<double> mass(nn), vx(nn), vy(nn), vz(nn);
     std::uniform_real_distribution<double> v(-1, 1);
