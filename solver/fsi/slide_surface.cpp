@@ -244,6 +244,8 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
   Impl& m = *impl_;
   m.tolerance = spec.tolerance;
   m.iterative_solve = spec.iterative_solve;
+  m.iterative.setTolerance(kIterativeTolerance);  // once: they hold across compute() calls
+  m.iterative.setMaxIterations(kIterativeMaxIterations);
   // Every involved node, local numbering.
   std::vector<Index> all;
   for (const auto& side : spec.sides) {
@@ -404,8 +406,6 @@ bool SlideSurface::correct_velocity(const double* x, const double* y, const doub
     // K's pattern changes.
     bool solved = false;
     if (m.iterative_solve) {
-      m.iterative.setTolerance(kIterativeTolerance);
-      m.iterative.setMaxIterations(kIterativeMaxIterations);
       m.iterative.compute(k);
       if (m.iterative.info() == Eigen::Success) m.sol = m.iterative.solve(m.rhs);
       solved = m.iterative.info() == Eigen::Success && m.sol.allFinite();
