@@ -40,7 +40,13 @@ constexpr double kParametricTolerance = 1e-12;
 // most 50 iterations before the sparse LU takes over.
 constexpr double kIterativeTolerance = 1e-14;
 constexpr int kIterativeMaxIterations = 50;
-double closest_point(const Corners& c, const double (&q)[3], double& xi, double& eta) noexcept {
+// A face's parametric extent: [−1, 1]² but past an open edge (one a trailing face lies beyond), where a row that
+// leaves the surface there may follow the face's bilinear extension up to kOpenExtent (1.5 face lengths past it).
+constexpr double kOpenExtent = 4.0;
+struct Extent {
+  double lo_xi = -1, hi_xi = 1, lo_eta = -1, hi_eta = 1;
+};
+double closest_point(const Corners& c, const double (&q)[3], double& xi, double& eta, const Extent& ext = {}) noexcept {
   for (int it = 0; it < 30; ++it) {
     double phi[4];
     face_weights(xi, eta, phi);
@@ -58,7 +64,7 @@ double closest_point(const Corners& c, const double (&q)[3], double& xi, double&
     const double det = a11 * a22 - a12 * a12;
     if (!(det > 0)) break;
     const double d1 = (a22 * b1 - a12 * b2) / det, d2 = (a11 * b2 - a12 * b1) / det;
-    const double nxi = std::clamp(xi + d1, -1.0, 1.0), neta = std::clamp(eta + d2, -1.0, 1.0);
+    const double nxi = std::clamp(xi + d1, ext.lo_xi, ext.hi_xi), neta = std::clamp(eta + d2, ext.lo_eta, ext.hi_eta);
     const double moved = std::fabs(nxi - xi) + std::fabs(neta - eta);
     xi = nxi;
     eta = neta;
@@ -86,6 +92,11 @@ struct SlideSurface::Impl {
     std::vector<std::array<Index, 4>> neighbour;         ///< face across edge (0-1, 1-2, 2-3, 3-0), −1 none
     std::vector<Index> master_local;                     ///< local ids of this side's master nodes
     std::vector<double> nx, ny, nz;                      ///< nodal normals, indexed by local id (this side's nodes)
+    std::vector<char> trailing;                          ///< per face: the flow leaves the surface over it (or empty)
+    std::vector<Extent> open;                            ///< per face: its extent for a leaving row (empty: none)
+    std::vector<char> on_wetted;                         ///< per local id: the node touches a face not trailing
+    std::vector<double> tnx, tny, tnz;                   ///< nodal normals of the trailing faces alone (rows on them)
+    bool is_trailing(Index f) const noexcept { return !trailing.empty() && trailing[f] != 0; }
   };
   std::vector<Side> sides;
   double tolerance = 1e-6;
@@ -96,6 +107,8 @@ struct SlideSurface::Impl {
   std::vector<SlidePoint> point, point0;
   std::vector<Index> row_slave_local;
   std::vector<char> primary;
+  std::vector<char> leaving;  ///< per row: started on a wetted face of a side with trailing faces; never tracked onto one
+  bool retrack = false;       ///< a restart state put leaving rows on trailing faces (a "wrap" run's): re-placed
   std::vector<Index> primary_rows, secondary_rows;  ///< rows whose slave is first met here / already placed
   // per-step scratch (allocated once)
   std::vector<double> rn;            ///< 3 per row: normal
@@ -136,7 +149,11 @@ struct SlideSurface::Impl {
       std::fill(s.nx.begin(), s.nx.end(), 0.0);
       std::fill(s.ny.begin(), s.ny.end(), 0.0);
       std::fill(s.nz.begin(), s.nz.end(), 0.0);
+      std::fill(s.tnx.begin(), s.tnx.end(), 0.0);
+      std::fill(s.tny.begin(), s.tny.end(), 0.0);
+      std::fill(s.tnz.begin(), s.tnz.end(), 0.0);
       for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        const bool trailing_face = s.is_trailing(static_cast<Index>(f));
         const auto& q = s.faces[f];
         const double d1[3] = {x[q[2]] - x[q[0]], y[q[2]] - y[q[0]], z[q[2]] - z[q[0]]};
         const double d2[3] = {x[q[3]] - x[q[1]], y[q[3]] - y[q[1]], z[q[3]] - z[q[1]]};
@@ -144,6 +161,12 @@ struct SlideSurface::Impl {
                              0.5 * (d1[0] * d2[1] - d1[1] * d2[0])};
         for (int j = 0; j < 4; ++j) {
           const Index l = s.face_local[f][j];
+          if (trailing_face) {
+            s.tnx[l] += a[0];
+            s.tny[l] += a[1];
+            s.tnz[l] += a[2];
+            if (s.on_wetted[l]) continue;  // a corner of the base: the wetted faces' normal
+          }
           s.nx[l] += a[0];
           s.ny[l] += a[1];
           s.nz[l] += a[2];
@@ -156,13 +179,35 @@ struct SlideSurface::Impl {
           s.ny[l] /= len;
           s.nz[l] /= len;
         }
+        if (s.trailing.empty()) continue;
+        const double tl = std::sqrt(s.tnx[l] * s.tnx[l] + s.tny[l] * s.tny[l] + s.tnz[l] * s.tnz[l]);
+        if (tl > 0) {
+          s.tnx[l] /= tl;
+          s.tny[l] /= tl;
+          s.tnz[l] /= tl;
+        }
       }
     }
+  }
+
+  // A restart state written with the trailing faces wrapped round may hold a leaving row's point on a trailing
+  // face: it is re-found on the wetted faces from its starting point, at the slave's position.
+  void replace_leaving_rows(const double* x, const double* y, const double* z) {
+    for (std::size_t r = 0; r < point.size(); ++r) {
+      const Side& s = sides[point[r].side];
+      if (!leaving[r] || !s.is_trailing(point[r].face)) continue;
+      const Index n = nodes[row_slave_local[r]];
+      const double q[3] = {x[n], y[n], z[n]};
+      point[r] = point0[r];
+      track(s, point[r], q, x, y, z, true);
+    }
+    retrack = false;
   }
 
   // Rows at positions (x, y, z): normal n_r (the master surface's nodal normals interpolated at the point), and in
   // node_rows the coefficients +1 on the slave and −φ_j on the face's corners.
   void build_rows(const double* x, const double* y, const double* z) {
+    if (retrack) replace_leaving_rows(x, y, z);
     compute_normals(x, y, z);
     for (auto& list : node_rows) list.clear();
     for (std::size_t r = 0; r < point.size(); ++r) {
@@ -171,11 +216,16 @@ struct SlideSurface::Impl {
       double phi[4];
       face_weights(p.xi, p.eta, phi);
       double n[3] = {0, 0, 0};
+      // A row on a trailing face: the trailing faces' normals (the base's own), else the wetted faces'.
+      const bool on_trailing = s.is_trailing(p.face);
+      const std::vector<double>& nx = on_trailing ? s.tnx : s.nx;
+      const std::vector<double>& ny = on_trailing ? s.tny : s.ny;
+      const std::vector<double>& nz = on_trailing ? s.tnz : s.nz;
       for (int j = 0; j < 4; ++j) {
         const Index l = s.face_local[p.face][j];
-        n[0] += phi[j] * s.nx[l];
-        n[1] += phi[j] * s.ny[l];
-        n[2] += phi[j] * s.nz[l];
+        n[0] += phi[j] * nx[l];
+        n[1] += phi[j] * ny[l];
+        n[2] += phi[j] * nz[l];
       }
       const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       for (int d = 0; d < 3; ++d) rn[3 * r + d] = n[d] / len;
@@ -205,9 +255,13 @@ struct SlideSurface::Impl {
   }
 
   // The point of side s nearest to q, starting on face f and stepping across edges while that gets closer.
-  void track(const Side& s, SlidePoint& p, const double (&q)[3], const double* x, const double* y, const double* z) const {
+  // A leaving row (see `leaving`) follows the faces beside trailing faces past their open edges and is never moved
+  // onto a trailing face.
+  void track(const Side& s, SlidePoint& p, const double (&q)[3], const double* x, const double* y, const double* z,
+             bool leaves = false) const {
+    const auto extent = [&](Index f) { return leaves && !s.open.empty() ? s.open[f] : Extent{}; };
     double xi = p.xi, eta = p.eta;
-    double dist = closest_point(corners(s, p.face, x, y, z), q, xi, eta);
+    double dist = closest_point(corners(s, p.face, x, y, z), q, xi, eta, extent(p.face));
     for (int hop = 0; hop < 8; ++hop) {
       int edge = -1;  // the edge the point sits on: 0 (η = −1), 1 (ξ = 1), 2 (η = 1), 3 (ξ = −1)
       if (eta == -1.0) edge = 0;
@@ -221,9 +275,9 @@ struct SlideSurface::Impl {
         const bool on = (e == 0 && eta == -1.0) || (e == 1 && xi == 1.0) || (e == 2 && eta == 1.0) || (e == 3 && xi == -1.0);
         if (!on) continue;
         const Index nb = s.neighbour[p.face][e];
-        if (nb < 0) continue;
+        if (nb < 0 || (leaves && s.is_trailing(nb))) continue;
         double nxi = 0, neta = 0;
-        const double nd = closest_point(corners(s, nb, x, y, z), q, nxi, neta);
+        const double nd = closest_point(corners(s, nb, x, y, z), q, nxi, neta, extent(nb));
         if (nd < dist * (1 - 1e-12) - 1e-300) {
           p.face = nb;
           xi = nxi;
@@ -299,12 +353,40 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
     s.nx.assign(all.size(), 0.0);
     s.ny.assign(all.size(), 0.0);
     s.nz.assign(all.size(), 0.0);
+    // Trailing faces: the wetted faces' corners on them take the wetted faces' normal; an edge of a wetted face with
+    // a trailing face beyond it is open for the rows that leave there.
+    s.on_wetted.assign(all.size(), 1);
+    if (!in.trailing.empty()) {
+      if (in.trailing.size() != s.faces.size())
+        throw InputError("slide surface '" + in.name + "': " + std::to_string(in.trailing.size()) +
+                         " trailing-face flags for " + std::to_string(s.faces.size()) + " faces");
+      s.trailing = in.trailing;
+      s.tnx.assign(all.size(), 0.0);
+      s.tny.assign(all.size(), 0.0);
+      s.tnz.assign(all.size(), 0.0);
+      std::fill(s.on_wetted.begin(), s.on_wetted.end(), 0);
+      for (std::size_t f = 0; f < s.faces.size(); ++f)
+        if (!s.trailing[f])
+          for (Index l : s.face_local[f]) s.on_wetted[l] = 1;
+      s.open.assign(s.faces.size(), Extent{});
+      for (std::size_t f = 0; f < s.faces.size(); ++f) {
+        if (s.trailing[f]) continue;
+        Extent& e = s.open[f];
+        const auto beyond = [&](int edge) { const Index nb = s.neighbour[f][edge]; return nb >= 0 && s.trailing[nb]; };
+        if (beyond(0)) e.lo_eta = -kOpenExtent;
+        if (beyond(1)) e.hi_xi = kOpenExtent;
+        if (beyond(2)) e.hi_eta = kOpenExtent;
+        if (beyond(3)) e.lo_xi = -kOpenExtent;
+      }
+    }
     m.sides.push_back(std::move(s));
     const Impl::Side& side = m.sides.back();
     for (Index sl : in.slaves) {
       const double q[3] = {x[sl], y[sl], z[sl]};
-      SlidePoint best{static_cast<int>(si), 0, 0, 0};
-      double best_d = std::numeric_limits<double>::infinity();
+      // The nearest point; a slave as near a wetted face as a trailing one (a corner of the base, within a
+      // thousandth of the tolerance) is placed on the wetted face and leaves the surface there.
+      SlidePoint best{static_cast<int>(si), 0, 0, 0}, best_wetted = best;
+      double best_d = std::numeric_limits<double>::infinity(), best_wetted_d = best_d;
       for (std::size_t f = 0; f < side.faces.size(); ++f) {
         double xi = 0, eta = 0;
         const double d = closest_point(m.corners(side, static_cast<Index>(f), x, y, z), q, xi, eta);
@@ -312,6 +394,15 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
           best_d = d;
           best = {static_cast<int>(si), static_cast<Index>(f), xi, eta};
         }
+        if (!side.is_trailing(static_cast<Index>(f)) && d < best_wetted_d) {
+          best_wetted_d = d;
+          best_wetted = {static_cast<int>(si), static_cast<Index>(f), xi, eta};
+        }
+      }
+      const bool leaves = !side.trailing.empty() && best_wetted_d <= best_d + 1e-3 * m.tolerance;
+      if (leaves) {
+        best = best_wetted;
+        best_d = best_wetted_d;
       }
       if (!(best_d <= m.tolerance)) {
         std::ostringstream msg;
@@ -320,6 +411,7 @@ SlideSurface::SlideSurface(SlideSurfaceSpec spec, const double* x, const double*
         throw InputError(msg.str());
       }
       m.point.push_back(best);
+      m.leaving.push_back(leaves ? 1 : 0);
       const Index l = local[sl];
       m.row_slave_local.push_back(l);
       m.primary.push_back(placed[l] ? 0 : 1);
@@ -524,13 +616,14 @@ bool SlideSurface::close_slave_gaps(const double* x, const double* y, const doub
 constexpr Index kMinProjectionRows = 256;
 void SlideSurface::project_positions(double* x, double* y, double* z) {
   Impl& m = *impl_;
+  if (m.retrack) m.replace_leaving_rows(x, y, z);
   parallel_for(static_cast<Index>(m.primary_rows.size()), [&](Index k) noexcept {
     const std::size_t r = static_cast<std::size_t>(m.primary_rows[k]);
     const Index n = m.nodes[m.row_slave_local[r]];
     const double q[3] = {x[n], y[n], z[n]};
     SlidePoint& p = m.point[r];
     const Impl::Side& s = m.sides[p.side];
-    m.track(s, p, q, x, y, z);
+    m.track(s, p, q, x, y, z, m.leaving[r] != 0);
     double out[3];
     point_position(p, x, y, z, out);
     x[n] = out[0];
@@ -541,7 +634,7 @@ void SlideSurface::project_positions(double* x, double* y, double* z) {
     const std::size_t r = static_cast<std::size_t>(m.secondary_rows[k]);
     const Index n = m.nodes[m.row_slave_local[r]];
     const double q[3] = {x[n], y[n], z[n]};
-    m.track(m.sides[m.point[r].side], m.point[r], q, x, y, z);
+    m.track(m.sides[m.point[r].side], m.point[r], q, x, y, z, m.leaving[r] != 0);
   }, kMinProjectionRows);
 }
 
@@ -608,6 +701,7 @@ void SlideSurface::restart_loaded() {
     m.point[r].face = static_cast<Index>(f);
     m.point[r].xi = m.packed[3 * r + 1];
     m.point[r].eta = m.packed[3 * r + 2];
+    if (m.leaving[r] && m.sides[m.point[r].side].is_trailing(m.point[r].face)) m.retrack = true;
   }
 }
 

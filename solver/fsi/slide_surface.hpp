@@ -35,6 +35,11 @@ struct SlideSurfaceSide {
   std::string name;                           ///< for messages, e.g. "blade"
   std::vector<std::array<Index, 4>> faces;    ///< master quads, corners in hex8::kFaces order (outward from the master)
   std::vector<Index> slaves;                  ///< slave nodes held to this surface
+  /// Per face (empty: none): 1 for a face the flow leaves the surface over, a blunt trailing edge's base. A slave
+  /// that starts on another face of the side (the suction or pressure side, the trailing-edge corner lines included)
+  /// then takes its normal from those faces alone and passes over the edge it shares with such a face along its own
+  /// face's extension, never wrapping round the corner onto the base (SlideSurface: "Trailing faces").
+  std::vector<char> trailing = {};
 };
 
 struct SlideSurfaceSpec {

@@ -44,6 +44,12 @@ FlowConfig read_flow_config(CaseReader& r, const StudyConfig& study) {
   if (c.mesh_kind == "column" || c.fsi || documenting)
     c.fsi_tolerance = r.number("fsi.tolerance", 1e-6, 0, inf, "m",
                                "largest distance of a slave (air) node from the master (solid) surface at the start");
+  if ((c.mesh_kind == "passage" && c.fsi) || documenting)
+    c.fsi_trailing_edge = r.choice("fsi.trailing_edge", "wrap", {"wrap", "leave"},
+                                   "passage: the air nodes at the blade's trailing-edge corners: wrap (they slide round "
+                                   "the corner onto the trailing-edge face; nodal normals averaged over every face) or "
+                                   "leave (the flow leaves the blade there: their normal from the suction or pressure "
+                                   "side alone, and they pass the corner along that side's extension)");
   if (c.mesh_kind == "column" || documenting) {
     c.fsi = c.mesh_kind == "column";
     ColumnConfig& k = c.column;

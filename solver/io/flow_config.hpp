@@ -50,6 +50,7 @@ struct FlowConfig {
   double steady_time_s = 0;  ///< fsi.steady_time_s: the blade held while the flow settles, then released [s]
   bool relax_blade = false;  ///< fsi.relax: the released blade relaxed in the flow ([relax] keys) before the impulse
   double fsi_tolerance = 1e-6;  ///< fsi.tolerance [m]
+  std::string fsi_trailing_edge = "wrap";  ///< fsi.trailing_edge: "wrap" or "leave" (fsi/slide_surface.hpp)
   ColumnConfig column;
   bool slip_inflow_plane = false, slip_outflow_plane = false;  ///< annulus: closed (slip) axial ends
   // initial state: uniform, or a Riemann problem split at x = split_x

@@ -226,6 +226,100 @@ TEST(SlideSurface, SlavesFollowTheMovedSurfaceAcrossFaceEdges) {
   EXPECT_NEAR(p.x[sl], 1.3, 1e-14);
 }
 
+// A blunt trailing edge in section: the wetted face A (z = 0, 0 <= x <= 1, normal +z) and the base B (x = 1,
+// -0.2 <= z <= 0, normal +x, downstream) meeting at the convex corner line x = 1, z = 0. Slave 6 sits on the corner
+// line, slave 7 on the base.
+struct TrailingEdge {
+  std::vector<double> x{0, 1, 1, 0, 1, 1, 1, 1}, y{0, 0, 1, 1, 0, 1, 0.5, 0.5}, z{0, 0, 0, 0, -0.2, -0.2, 0, -0.1};
+  tamale::SlideSurfaceSpec spec;
+  explicit TrailingEdge(bool leave) {
+    spec.sides.push_back({"blade", {{0, 1, 2, 3}, {1, 4, 5, 2}}, {6, 7}});
+    if (leave) spec.sides[0].trailing = {0, 1};
+  }
+};
+
+// fsi.trailing_edge = "leave": the corner slave takes the wetted face's normal (not the area-weighted average with
+// the base's) and, carried downstream past the corner, stays on the wetted face's extension instead of wrapping
+// round onto the base; its rows still exchange normal momentum exactly; the base slave takes the base's own normal.
+TEST(SlideSurface, TrailingFacesLetTheCornerSlaveLeaveAlongTheWettedFace) {
+  for (const bool leave : {false, true}) {
+    SCOPED_TRACE(leave ? "leave" : "wrap");
+    TrailingEdge te(leave);
+    tamale::SlideSurface s(te.spec, te.x.data(), te.y.data(), te.z.data());
+    ASSERT_EQ(s.rows(), 2u);
+    std::vector<double> mass(8, 1.0);
+    mass[6] = mass[7] = 0.01;  // light slaves (air) on heavy masters (steel)
+    std::vector<double> v0x(8, 0.0), v0y(8, 0.0), v0z(8, 0.0);
+    v0x[6] = 300.0;  // the flow leaving the corner
+    v0z[6] = 5.0;
+    v0x[7] = 2.0;
+    std::vector<double> vx = v0x, vy = v0y, vz = v0z;
+    ASSERT_TRUE(s.correct_velocity(te.x.data(), te.y.data(), te.z.data(), v0x.data(), v0y.data(), v0z.data(), vx.data(),
+                                   vy.data(), vz.data(), free_nodes(mass, 0.0)));
+    const auto n_corner = s.last_normal(0), n_base = s.last_normal(1);
+    if (leave) {  // the wetted face's normal exactly
+      EXPECT_NEAR(n_corner[0], 0.0, 1e-15);
+      EXPECT_NEAR(n_corner[2], 1.0, 1e-15);
+    } else {  // the faces' area vectors summed: A's (0, 0, 1) and B's (0.2, 0, 0)
+      EXPECT_NEAR(n_corner[0], 0.2 / std::sqrt(1.04), 1e-15);
+      EXPECT_NEAR(n_corner[2], 1.0 / std::sqrt(1.04), 1e-15);
+    }
+    if (leave)  // the base slave: the base's own normal
+      EXPECT_NEAR(n_base[0], 1.0, 1e-15);
+    else  // halfway between the corner's averaged normal and the base's
+      EXPECT_NEAR(n_base[0], (0.5 * 0.2 / std::sqrt(1.04) + 0.5) / std::hypot(0.5 * 0.2 / std::sqrt(1.04) + 0.5, 0.5 / std::sqrt(1.04)), 1e-15);
+    // Constraint met and momentum exchanged exactly.
+    const auto sum = s.last_impulse_sum();
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(sum[d], 0.0, 1e-14 * s.last_master_impulse_norm());
+    for (std::size_t r = 0; r < 2; ++r) {
+      const Index sl = s.row_slave(r);
+      const auto n = s.last_normal(r);
+      const auto& p = s.points()[r];
+      double phi[4];
+      tamale::face_weights(p.xi, p.eta, phi);
+      const auto& f = te.spec.sides[0].faces[static_cast<std::size_t>(p.face)];
+      double g = n[0] * vx[sl] + n[1] * vy[sl] + n[2] * vz[sl];
+      for (int j = 0; j < 4; ++j) g -= phi[j] * (n[0] * vx[f[j]] + n[1] * vy[f[j]] + n[2] * vz[f[j]]);
+      EXPECT_NEAR(g, 0.0, 1e-12) << "row " << r;
+    }
+    // Carried past the corner, downstream and a little down (nearer the base than the wetted face).
+    te.x[6] = 1.1;
+    te.z[6] = -0.05;
+    s.project_positions(te.x.data(), te.y.data(), te.z.data());
+    if (leave) {  // on the wetted face's extension, its normal offset taken out
+      EXPECT_EQ(s.points()[0].face, 0);
+      EXPECT_NEAR(te.x[6], 1.1, 1e-14);
+      EXPECT_NEAR(te.z[6], 0.0, 1e-14);
+    } else {  // wrapped round the corner onto the base
+      EXPECT_EQ(s.points()[0].face, 1);
+      EXPECT_NEAR(te.x[6], 1.0, 1e-14);
+      EXPECT_NEAR(te.z[6], -0.05, 1e-14);
+    }
+  }
+}
+
+// A restart state of a "wrap" run (the corner slave on the base) continued with "leave": the row is re-found on the
+// wetted face, from the slave's position, at the next projection.
+TEST(SlideSurface, LeavingRowOnATrailingFaceInARestartStateIsReplaced) {
+  TrailingEdge wrap(false), leave(true);
+  tamale::SlideSurface a(wrap.spec, wrap.x.data(), wrap.y.data(), wrap.z.data());
+  tamale::SlideSurface b(leave.spec, leave.x.data(), leave.y.data(), leave.z.data());
+  wrap.x[6] = 1.05;
+  wrap.z[6] = -0.06;
+  a.project_positions(wrap.x.data(), wrap.y.data(), wrap.z.data());
+  ASSERT_EQ(a.points()[0].face, 1);
+  *b.restart_state() = *a.restart_state();
+  b.restart_loaded();
+  EXPECT_EQ(b.points()[0].face, 1);  // as written, until positions are at hand
+  leave.x[6] = 1.02;                 // where the wrap run left it, moved on a little
+  leave.z[6] = -0.06;
+  b.project_positions(leave.x.data(), leave.y.data(), leave.z.data());
+  EXPECT_EQ(b.points()[0].face, 0);
+  EXPECT_NEAR(leave.x[6], 1.02, 1e-14);
+  EXPECT_NEAR(leave.z[6], 0.0, 1e-14);
+  EXPECT_EQ(b.points()[1].face, 1);  // the base slave stays on the base
+}
+
 TEST(SlideSurface, SlaveOffItsMasterIsAnInputErrorNamingNodeAndDistance) {
   Patch p;
   p.add_slave(0.5, 0.5, 0.0);
