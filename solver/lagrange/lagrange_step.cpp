@@ -479,10 +479,58 @@ bool LagrangeSolver::advance_ale() {
     nx.z[n] = zr_[n];
   }
   apply_constraints_to_positions();  // the slaves' points re-found at their relaxed positions
+  if (!subcycle_ && !constraints_.empty() && solid_held() && !close_tied_gaps_on_held_solid()) return false;
   apply_gas_velocity_constraints(nx);
   remap_report_ = remapper_->finish(nx.vx.data(), nx.vy.data(), nx.vz.data(), elems_.next, elems_.mass, nodes_.mass,
                                     nodes_.inv_mass);
   return true;
+}
+
+bool LagrangeSolver::solid_held() {
+  if (!solid_held_known_) {
+    solid_held_ = true;
+    for (std::size_t i = 0; i < node_medium_.size() && solid_held_; ++i)
+      if (node_medium_[i] == static_cast<std::uint8_t>(Medium::Solid) && (nodes_.fixed[i] & 7u) != 7u) solid_held_ = false;
+    solid_held_known_ = true;
+  }
+  return solid_held_;
+}
+
+// The remap moves the air's momentum onto the tied nodes with a component normal to the solid surface (a gap
+// velocity). The slide surface closes it in the next step's velocity phase, but the next level's gas forces, computed
+// in between, would read it: eq. (15)'s hourglass viscosity of the air cells on the blade then acts on a normal
+// velocity the surface does not have. That error grows with the step (the remap's Courant number): on the coarse
+// passage with the blade held at the air's step the pressure ratio read 0.9 % above the same run at a 40 times
+// smaller step (the rigid blade's slip wall, which closes its nodes' normal velocity here, 0.1 %). With the solid held
+// the closure on the tied nodes alone is exact (the solid takes the reaction), and it comes where the slip walls'
+// does: before the remap's kinetic-energy accounting, which returns the kinetic energy it removes to the air as heat.
+bool LagrangeSolver::close_tied_gaps_on_held_solid() {
+  NodeState& nx = nodes_.next;
+  const std::size_t nn = nx.x.size();
+  held_rx_.assign(nn, 0.0);  // allocated once (assign keeps the capacity)
+  held_ry_.assign(nn, 0.0);
+  held_rz_.assign(nn, 0.0);
+  const double keep = dt_half_;
+  dt_half_ = 0.0;  // an impulse: no Coriolis coupling in the mobility
+  ConstraintStep step{nx, nx, nodes_, omega_, 0.0, 0.0, &mobility_};
+  bool ok = true;
+  for (const auto& c : constraints_) {
+    double w = 0.0;
+    if (!c->close_tied_gaps(step, held_rx_.data(), held_ry_.data(), held_rz_.data(), w)) {
+      failed_constraint_ = c.get();
+      ok = false;
+      break;
+    }
+  }
+  dt_half_ = keep;
+  return ok;
+}
+
+void LagrangeSolver::refresh_gas_forces() {
+  NodeFields& n = nodes_;
+  for (std::size_t i = 0; i < node_medium_.size(); ++i)
+    if (node_medium_[i] == static_cast<std::uint8_t>(Medium::Gas)) n.fx[i] = n.fy[i] = n.fz[i] = n.hx[i] = n.hy[i] = n.hz[i] = 0.0;
+  compute_gas_forces(false);
 }
 
 // Forces of the next level from the gas on its final mesh (eq. 11 with σ = −pI, eq. 15), the inflow/outflow

@@ -133,7 +133,10 @@ class LagrangeSolver {
 
   NodeFields& nodes() { return nodes_; }
   /// After NodeFields::fixed changed (the in-flow study releasing its held blade): the clamp's node list is rebuilt.
-  void fixed_changed() { constrained_nodes_.clear(); }
+  void fixed_changed() {
+    constrained_nodes_.clear();
+    solid_held_known_ = false;
+  }
   const NodeFields& nodes() const { return nodes_; }
   const ElementFields& elements() const { return elems_; }
   const HexMesh& mesh() const { return mesh_; }
@@ -154,6 +157,15 @@ class LagrangeSolver {
   void turn_wall_velocities();
   /// Gas: mesh relaxation and advection of the level just computed (into `next`).
   bool advance_ale();
+  /// Every solid node held in every direction (the in-flow study's held blade, fsi.lock_blade): cached until
+  /// fixed_changed().
+  bool solid_held();
+  /// After the remap, with the solid held: the tied nodes' normal gap velocity the remap left, closed on them at
+  /// once (the held solid takes the reaction), before the next level's forces see it. False if it cannot be met.
+  bool close_tied_gaps_on_held_solid();
+  /// The gas's level-n forces recomputed from the current state (the subcycled step, after the tied nodes' gap
+  /// velocity is closed: eq. (15)'s hourglass viscosity of the air reads their velocities).
+  void refresh_gas_forces();
   /// Gas: forces of the next level on the final mesh, boundary tractions, periodic folding.
   void compute_gas_forces(bool update_state);
   /// Slip walls, inflow velocity and periodic copies on the velocities `v*` at positions `x*`.
@@ -189,6 +201,8 @@ class LagrangeSolver {
   StepWork work_of_[2];
   std::vector<std::unique_ptr<NodeConstraint>> constraints_;
   const NodeConstraint* failed_constraint_ = nullptr;
+  bool solid_held_known_ = false, solid_held_ = false;
+  std::vector<double> held_rx_, held_ry_, held_rz_;  ///< scratch: the reactions the held solid takes
   MobilityFn mobility_;
   ReferenceMotion reference_motion_;
   /// The constraint phases of the step (constraints_), velocity and position.

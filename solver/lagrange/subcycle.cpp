@@ -411,6 +411,10 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
       gap_work += w;
     }
   }
+  // The air's level-n forces were computed, at the end of the last air step, from the velocities the remap left:
+  // eq. (15)'s hourglass viscosity of the cells on the blade read the gap velocity just closed. Recomputed from the
+  // closed velocities (lagrange_step.cpp, close_tied_gaps_on_held_solid, says what the error was).
+  refresh_gas_forces();
   reaction_rate_ = 1.0 / (h_first + (ns - 1) * h);
 
   // 1. Partition G over the air step: eqs. (16)-(17) (the whole model's kick: S's velocities are rewritten by its

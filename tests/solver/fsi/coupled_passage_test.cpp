@@ -57,6 +57,21 @@ TEST(CoupledPassage, LockedBladeReproducesTheRigidBladeDesignPoint) {
   }
 }
 
+// The locked blade at the air's own step against the same run at an 8 times smaller step: the remap leaves the air
+// nodes on the blade a normal velocity that grows with the step; closed before the next level's forces (eq. 15's
+// hourglass viscosity of the air reads it), the pressure ratio moves 0.11 % between the two steps (measured; the
+// rigid blade's slip wall 0.12 % over 2-4 ms), where it moved 0.82 % when the slide surface closed it a step later.
+TEST(CoupledPassage, LockedBladeAtTheAirsStepMatchesASmallerStep) {
+  const std::string common = " --threads 1 --set time.end_s=1.5e-3 --set output.history_interval_s=5e-6"
+                             " --set fsi.enabled=true --set fsi.lock_blade=true";
+  const auto big = tamale::post::read_series(run("locked_big_step", common), 20);
+  const auto small = tamale::post::read_series(run("locked_small_step", common + " --set time.dt_max_s=1.5e-7"), 20);
+  const double a = mean_after(big, "pt_ratio", 1e-3), b = mean_after(small, "pt_ratio", 1e-3);
+  std::printf("locked coarse passage, 1-1.5 ms: pressure ratio %.5f at the air's step, %.5f at 1.5e-7 s (%.2f %%)\n", a,
+              b, 100 * (a - b) / b);
+  EXPECT_NEAR(a, b, 4e-3 * b);
+}
+
 TEST(CoupledPassage, ElasticBladeRunsDeterministicallyAndRestartsBitIdentically) {
   const std::string common = " --set fsi.enabled=true --set output.history_interval_s=1e-5 --set output.restart_interval_s=2.5e-5";
   const std::string whole = run("whole", common + " --threads 1 --set time.end_s=5e-5");
