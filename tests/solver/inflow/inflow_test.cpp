@@ -320,3 +320,46 @@ TEST(InFlow, DampedRelaxationSettlesTheUndampedBlade) {
     EXPECT_GT(jf[k].get<double>(), jv[k].get<double>() + 1e-5) << k;
   }
 }
+
+// Issue 14: the subcycled in-flow run against the paper's common step, on the aerodynamic damping. The coarse blade
+// assumed-strain (ζ_v ≈ 0, so ζ_a ≈ ζ_tot is well conditioned; eq. (15) damps the coarse bending mode at ζ_v ≈ 0.2),
+// from one relaxed state (the viscous blade relaxed in the flow), 1 N bending impulse, 6 ms, each run less its own
+// unimpulsed baseline. Measured: the subcycled ζ_a 1.2 % (paper's method) and 1.0 % (pencil) below the common step's;
+// before the remap's gap velocity on the blade was closed before the next level's gas forces, 6.2 % and 7.9 % below
+// (solver/README.md, "What the bias was"). Bound 3 % (the issue: 2 % on the full model, where it is 0.2 %).
+TEST(InFlow, SubcycledBendingDampingMatchesTheCommonStep) {
+  const std::string relax = out_dir("sub_relax");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + relax + kCoarse + kPhases +
+                " --threads 1 --set time.end_s=1e-5"),
+            0);
+  const std::string record = " --set structure.hourglass=assumed_strain --set time.end_s=6e-3"
+                             " --set output.history_interval_s=5e-6 --threads 1";
+  const std::string as = record + " --restart " + relax + "/relaxed.bin";
+  const std::string vac = out_dir("sub_vacuum");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/vacuum.toml -o " + vac + kCoarseBlade + record +
+                " --set relax.method=damped --set relax.residual_tolerance=1e-2 --set impulse.force_n=1"),
+            0);
+  nlohmann::json m[2];
+  for (int subcycled = 0; subcycled < 2; ++subcycled) {
+    const std::string tag = subcycled ? "sub" : "common";
+    const std::string scheme = std::string(" --set time.subcycle=") + (subcycled ? "true" : "false");
+    const std::string f = out_dir(tag + "_flow"), b = out_dir(tag + "_baseline");
+    ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + f + kCoarse + as + scheme), 0);
+    ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + b + kCoarse + as + scheme + " --set impulse.mode=none"),
+              0);
+    const std::string json = out_dir(tag + "_damping") + ".json";
+    const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + f + " --baseline " + b +
+                            " --names bending --max-modes 1 --window bending=0.5e-3:5.4e-3"
+                            " --freq-window bending=0.5e-3:5.4e-3 --json " + json + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::ifstream in(json);
+    m[subcycled] = nlohmann::json::parse(in).at("modes").at(0);
+  }
+  const double c = m[0].at("zeta_aero").get<double>(), s = m[1].at("zeta_aero").get<double>();
+  const double cp = number(m[0], "zeta_aero_alt"), sp = number(m[1], "zeta_aero_alt");
+  std::printf("coarse assumed-strain bending, zeta_a less baseline: common step %.5f (pencil %.5f), subcycled %.5f "
+              "(pencil %.5f): %+.2f %% / %+.2f %%\n", c, cp, s, sp, 100 * (s - c) / c, 100 * (sp - cp) / cp);
+  EXPECT_GT(c, 0.0);
+  EXPECT_NEAR(s, c, 0.03 * c);
+  EXPECT_NEAR(sp, cp, 0.03 * cp);
+}
