@@ -971,7 +971,7 @@ void FlowStudy::attach_slide_surface() {
     if (flow_.fsi_trailing_edge == "leave") {  // the trailing-edge faces come last in face_quads' order
       auto& side = spec.sides.back();
       side.trailing.assign(side.faces.size(), 0);
-      const std::size_t te = face_quads(mesh_, {"trailing_edge"}).size();
+      const std::size_t te = mesh_.face_sets.at("trailing_edge").size();
       std::fill(side.trailing.end() - static_cast<std::ptrdiff_t>(te), side.trailing.end(), 1);
     }
     spec.sides.push_back({"blade_tip", face_quads(mesh_, {"blade_tip"}), mesh_.node_set("air_blade_tip")});

@@ -505,22 +505,27 @@ bool LagrangeSolver::solid_held() {
 // the closure on the tied nodes alone is exact (the solid takes the reaction), and it comes where the slip walls'
 // does: before the remap's kinetic-energy accounting, which returns the kinetic energy it removes to the air as heat.
 bool LagrangeSolver::close_tied_gaps_on_held_solid() {
-  NodeState& nx = nodes_.next;
-  const std::size_t nn = nx.x.size();
+  const std::size_t nn = nodes_.next.x.size();
   held_rx_.assign(nn, 0.0);  // allocated once (assign keeps the capacity)
   held_ry_.assign(nn, 0.0);
   held_rz_.assign(nn, 0.0);
+  double work = 0.0;
+  return close_tied_gaps(nodes_.next, held_rx_.data(), held_ry_.data(), held_rz_.data(), work);
+}
+
+bool LagrangeSolver::close_tied_gaps(NodeState& at, double* rx, double* ry, double* rz, double& work) {
   const double keep = dt_half_;
   dt_half_ = 0.0;  // an impulse: no Coriolis coupling in the mobility
-  ConstraintStep step{nx, nx, nodes_, omega_, 0.0, 0.0, &mobility_};
+  ConstraintStep step{at, at, nodes_, omega_, 0.0, 0.0, &mobility_};
   bool ok = true;
   for (const auto& c : constraints_) {
     double w = 0.0;
-    if (!c->close_tied_gaps(step, held_rx_.data(), held_ry_.data(), held_rz_.data(), w)) {
+    if (!c->close_tied_gaps(step, rx, ry, rz, w)) {
       failed_constraint_ = c.get();
       ok = false;
       break;
     }
+    work += w;
   }
   dt_half_ = keep;
   return ok;

@@ -163,6 +163,10 @@ class LagrangeSolver {
   /// After the remap, with the solid held: the tied nodes' normal gap velocity the remap left, closed on them at
   /// once (the held solid takes the reaction), before the next level's forces see it. False if it cannot be met.
   bool close_tied_gaps_on_held_solid();
+  /// The tied nodes' normal gap velocity at `at`, closed by impulses on them alone (no Coriolis coupling); the
+  /// reactions on the solid's nodes added to (rx, ry, rz), the impulses' work on the tied nodes to `work`. False (and
+  /// failed_constraint()) if a constraint cannot meet it.
+  bool close_tied_gaps(NodeState& at, double* rx, double* ry, double* rz, double& work);
   /// The gas's level-n forces recomputed from the current state (the subcycled step, after the tied nodes' gap
   /// velocity is closed: eq. (15)'s hourglass viscosity of the air reads their velocities).
   void refresh_gas_forces();

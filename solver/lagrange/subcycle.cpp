@@ -399,18 +399,7 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
   //    the passage's pressure ratio by 1 %.
   double gap_work = 0.0;
   for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
-  {
-    dt_half_ = 0.0;  // an impulse: no Coriolis coupling in the mobility
-    ConstraintStep step{n.cur, n.next, nodes_, omega_, 0.0, 0.0, &mobility_};
-    for (const auto& c : constraints_) {
-      double w = 0.0;
-      if (!c->close_tied_gaps(step, rfx_.data(), rfy_.data(), rfz_.data(), w)) {
-        failed_constraint_ = c.get();
-        return fail();
-      }
-      gap_work += w;
-    }
-  }
+  if (!close_tied_gaps(n.cur, rfx_.data(), rfy_.data(), rfz_.data(), gap_work)) return fail();
   // The air's level-n forces were computed, at the end of the last air step, from the velocities the remap left:
   // eq. (15)'s hourglass viscosity of the cells on the blade read the gap velocity just closed. Recomputed from the
   // closed velocities (lagrange_step.cpp, close_tied_gaps_on_held_solid, says what the error was).

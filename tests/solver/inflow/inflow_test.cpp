@@ -151,10 +151,11 @@ void continues_from_the_relaxed_state(const InFlowRun& r) {
 // tamale-post damping of the coarse bending pair (`extra`: more options), its one mode's JSON; null (and a test
 // failure) when tamale-post fails.
 nlohmann::json coarse_bending_damping(const std::string& vac, const std::string& flow, const std::string& extra,
-                                      const std::string& name) {
+                                      const std::string& name, const std::string& window = "0.3e-3:3.3e-3") {
   const std::string json = out_dir(name) + ".json";
   const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + flow + extra +
-                          " --names bending --max-modes 1 --window bending=0.3e-3:3.3e-3 --freq-window bending=0.3e-3:3.3e-3 --json " + json + " > /dev/null 2>&1";
+                          " --names bending --max-modes 1 --window bending=" + window + " --freq-window bending=" +
+                          window + " --json " + json + " > /dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0) {
     ADD_FAILURE() << cmd;
     return nullptr;
@@ -347,13 +348,8 @@ TEST(InFlow, SubcycledBendingDampingMatchesTheCommonStep) {
     ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + f + kCoarse + as + scheme), 0);
     ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + b + kCoarse + as + scheme + " --set impulse.mode=none"),
               0);
-    const std::string json = out_dir(tag + "_damping") + ".json";
-    const std::string cmd = kBin + "/tamale-post damping --vacuum " + vac + " --flow " + f + " --baseline " + b +
-                            " --names bending --max-modes 1 --window bending=0.5e-3:5.4e-3"
-                            " --freq-window bending=0.5e-3:5.4e-3 --json " + json + " > /dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    std::ifstream in(json);
-    m[subcycled] = nlohmann::json::parse(in).at("modes").at(0);
+    m[subcycled] = coarse_bending_damping(vac, f, " --baseline " + b, tag + "_damping", "0.5e-3:5.4e-3");
+    ASSERT_TRUE(m[subcycled].is_object());
   }
   const double c = m[0].at("zeta_aero").get<double>(), s = m[1].at("zeta_aero").get<double>();
   const double cp = number(m[0], "zeta_aero_alt"), sp = number(m[1], "zeta_aero_alt");
