@@ -409,6 +409,15 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     }
     return n > 0 ? sum / static_cast<double>(n) : 0.0;
   };
+  // Both phases take one step for blade and air, whatever time.subcycle says; the impulse phase takes the configured
+  // scheme (below, after relaxed.bin). The held blade: the gap the remap leaves at the slaves is closed right after the
+  // remap, where the slip walls close theirs (LagrangeSolver::close_tied_gaps_on_held_solid; the locked passage on the
+  // air's step is verified against a smaller step); subcycled with its solid fixed, the closure came at the start of
+  // the next step instead (coarse passage, 1 ms held: 5.777 against 5.780 kg/s, 1.2374 against 1.2371). The
+  // relaxation: subcycled, the stops fire at the substeps' kinetic-energy noise (569 stops in 5 ms on the coarse
+  // passage against 11 in 1.1 ms) and the force test does not close (0.21 of the centripetal load after 5 ms, one
+  // trailing-edge node carrying it, against 6e-3). relaxed.bin is thus a common-step state that either scheme continues.
+  solver_->set_subcycling(false, study_.time.cfl);
   if (flow_.steady_time_s > 0) {  // the blade held: the air's steps (fsi.lock_blade's), steady.csv and steady.pvd
     hold_blade(true);
     RunOutputs o = open_outputs(out, "steady.csv", "steady.pvd");
@@ -435,10 +444,6 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     double t_prev = 0;
     bool ok = true;
     progress.start_phase(0.0);
-    // The relaxation takes the paper's common step. Subcycled (time.subcycle), the stops fire at the substeps'
-    // kinetic-energy noise (569 stops in 5 ms on the coarse passage against 11 in 1.1 ms) and the force test does not
-    // close (0.21 of the centripetal load after 5 ms, one trailing-edge node carrying it, against 6e-3).
-    solver_->set_subcycling(false, study_.time.cfl);
     const RelaxConfig relax = resolved_relax(study_.relax, s);
     relax_frequency_hz_ = relax.damped ? relax.damping_frequency_hz : 0.0;
     const RelaxationResult res = relax_dynamically(
@@ -477,7 +482,6 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
     }
     relax_csv.commit();
     loop_.dt_prev = res.dt_prev;
-    solver_->set_subcycling(flow_.subcycle, study_.time.cfl);  // the impulse phase as configured
     pre_.relax_converged = res.converged;
     pre_.relax_stops = res.stops;
     pre_.relax_steps = static_cast<double>(res.steps);
@@ -512,6 +516,10 @@ void FlowStudy::run_pre_phases(const fs::path& out, Progress& progress) {
   energy_ = CoupledEnergy{};
   energy_.initial = coupled_total_energy();
   save_restart(out / "relaxed.bin", {});  // t = 0: the impulse's record starts with the run that continues it
+  // The impulse phase as configured; subcycled, as a common-step state continued from relaxed.bin
+  // (LagrangeSolver::start_subcycling_from_common_step), so the run and its continuation give the same rows.
+  solver_->set_subcycling(flow_.subcycle && !flow_.lock_blade, study_.time.cfl);
+  if (solver_->subcycling()) solver_->start_subcycling_from_common_step();
 }
 
 double FlowStudy::blade_out_of_balance() const {

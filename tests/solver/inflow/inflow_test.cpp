@@ -236,14 +236,15 @@ void a_baseline_takes_out_the_passages_own_motion(const InFlowRun& r) {
 
 void subcycled_the_blade_is_not_struck_once_per_air_step(const InFlowRun& r) {
   SCOPED_TRACE("subcycled_the_blade_is_not_struck_once_per_air_step");
-  // The baseline above continued subcycled (time.subcycle, issue 14) from the common-step relaxed.bin. The gap velocity
-  // the air's remap leaves at the slaves once per air step is closed on them and its reaction spread over the step
+  // The baseline above is subcycled (flow.toml's time.subcycle, issue 14), continued from the relaxed.bin of the
+  // relaxation's common step; here beside the same baseline on the paper's common step. The gap velocity the air's
+  // remap leaves at the slaves once per air step is closed on them and its reaction spread over the step
   // (lagrange/subcycle.cpp): the blade, which should stay put, dissipates in eq. (15) about what it does on the common
   // step (measured 1.7 times over 3.5 ms). Struck on the first substep instead, its high modes rang: 26 times over 2 ms.
-  const std::string b = out_dir("baseline"), s = out_dir("baseline_subcycled");
-  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + s + kCoarse + kPhases +
+  const std::string s = out_dir("baseline"), b = out_dir("baseline_common_step");
+  ASSERT_EQ(run(kSrc + "/cases/transonic-rotor/flow.toml -o " + b + kCoarse + kPhases +
                 " --threads 1 --set impulse.mode=none --set time.end_s=3.5e-3 --set output.history_interval_s=5e-6"
-                " --set time.subcycle=true --restart " + r.dir + "/relaxed.bin"),
+                " --set time.subcycle=false --restart " + r.dir + "/relaxed.bin"),
             0);
   const auto hb = tamale::post::read_series(b, 20), hs = tamale::post::read_series(s, 20);
   const double heat_b = hb.column("work_solid_hourglass").back(), heat_s = hs.column("work_solid_hourglass").back();
@@ -251,6 +252,7 @@ void subcycled_the_blade_is_not_struck_once_per_air_step(const InFlowRun& r) {
   std::printf("unimpulsed blade, 3.5 ms: hourglass work %.3e J subcycled, %.3e J common step; energy balance %.1e J\n",
               heat_s, heat_b, balance);
   EXPECT_GT(run_json(s)["coupled"]["substeps"].get<int>(), 10);
+  EXPECT_FALSE(run_json(b)["coupled"]["subcycle"].get<bool>());
   EXPECT_EQ(run_json(s)["coupled"]["slide_surface"]["direct_solves"].get<long>(), 0);  // K solved iteratively throughout
   EXPECT_LT(heat_s, 3.0 * heat_b);
   EXPECT_LT(std::fabs(balance), 1e-10);
