@@ -20,9 +20,10 @@ namespace tamale {
 namespace {
 
 // Weights exactly 0 or 1 at a corner, so that a slave on a master node couples to that node alone.
+constexpr double kSnapWidth = 1e-10;
 inline double snap(double s) noexcept {
-  if (std::fabs(s - 1.0) < 1e-10) return 1.0;
-  if (std::fabs(s + 1.0) < 1e-10) return -1.0;
+  if (std::fabs(s - 1.0) < kSnapWidth) return 1.0;
+  if (std::fabs(s + 1.0) < kSnapWidth) return -1.0;
   return s;
 }
 
@@ -46,7 +47,15 @@ constexpr double kOpenExtent = 4.0;
 struct Extent {
   double lo_xi = -1, hi_xi = 1, lo_eta = -1, hi_eta = 1;
 };
-double closest_point(const Corners& c, const double (&q)[3], double& xi, double& eta, const Extent& ext = {}) noexcept {
+// Which edges of [−1, 1]² the nearest point on the face's bilinear extension lies beyond (by more than snap()'s
+// width): 0 (η = −1), 1 (ξ = 1), 2 (η = 1), 3 (ξ = −1). A point left on an edge that its face's minimiser does not lie
+// beyond is nearest on this face: a neighbour across that edge is not tried (a slave at a master node, as every slave
+// of a conforming interface, sits on two edges each step; trying both neighbours tripled the projection's cost).
+struct Beyond {
+  bool edge[4] = {true, true, true, true};
+};
+double closest_point(const Corners& c, const double (&q)[3], double& xi, double& eta, const Extent& ext = {},
+                     Beyond* beyond = nullptr) noexcept {
   for (int it = 0; it < 30; ++it) {
     double phi[4];
     face_weights(xi, eta, phi);
@@ -64,6 +73,13 @@ double closest_point(const Corners& c, const double (&q)[3], double& xi, double&
     const double det = a11 * a22 - a12 * a12;
     if (!(det > 0)) break;
     const double d1 = (a22 * b1 - a12 * b2) / det, d2 = (a11 * b2 - a12 * b1) / det;
+    if (beyond) {
+      const double txi = xi + d1, teta = eta + d2, w = kSnapWidth;
+      beyond->edge[0] = teta < -1.0 - w;
+      beyond->edge[1] = txi > 1.0 + w;
+      beyond->edge[2] = teta > 1.0 + w;
+      beyond->edge[3] = txi < -1.0 - w;
+    }
     const double nxi = std::clamp(xi + d1, ext.lo_xi, ext.hi_xi), neta = std::clamp(eta + d2, ext.lo_eta, ext.hi_eta);
     const double moved = std::fabs(nxi - xi) + std::fabs(neta - eta);
     xi = nxi;
@@ -261,7 +277,8 @@ struct SlideSurface::Impl {
              bool leaves = false) const {
     const auto extent = [&](Index f) { return leaves && !s.open.empty() ? s.open[f] : Extent{}; };
     double xi = p.xi, eta = p.eta;
-    double dist = closest_point(corners(s, p.face, x, y, z), q, xi, eta, extent(p.face));
+    Beyond beyond;
+    double dist = closest_point(corners(s, p.face, x, y, z), q, xi, eta, extent(p.face), &beyond);
     for (int hop = 0; hop < 8; ++hop) {
       int edge = -1;  // the edge the point sits on: 0 (η = −1), 1 (ξ = 1), 2 (η = 1), 3 (ξ = −1)
       if (eta == -1.0) edge = 0;
@@ -273,16 +290,18 @@ struct SlideSurface::Impl {
       // Try every edge the point touches (a corner touches two).
       for (int e = 0; e < 4 && !moved; ++e) {
         const bool on = (e == 0 && eta == -1.0) || (e == 1 && xi == 1.0) || (e == 2 && eta == 1.0) || (e == 3 && xi == -1.0);
-        if (!on) continue;
+        if (!on || !beyond.edge[e]) continue;
         const Index nb = s.neighbour[p.face][e];
         if (nb < 0 || (leaves && s.is_trailing(nb))) continue;
         double nxi = 0, neta = 0;
-        const double nd = closest_point(corners(s, nb, x, y, z), q, nxi, neta, extent(nb));
+        Beyond nb_beyond;
+        const double nd = closest_point(corners(s, nb, x, y, z), q, nxi, neta, extent(nb), &nb_beyond);
         if (nd < dist * (1 - 1e-12) - 1e-300) {
           p.face = nb;
           xi = nxi;
           eta = neta;
           dist = nd;
+          beyond = nb_beyond;
           moved = true;
         }
       }
