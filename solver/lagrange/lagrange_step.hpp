@@ -77,6 +77,9 @@ class LagrangeSolver {
   /// n = ceil(Δt / (solid_cfl · stable_dt(Solid))) equal substeps inside it. Off (the default): the paper's one
   /// common step, unchanged. Throws InputError when a tied node is also on a periodic, inflow or outflow boundary.
   void set_subcycling(bool on, double solid_cfl);
+  /// A common-step state continued subcycled (a restart, or the impulse phase after the relaxation's common step):
+  /// the first kick spans ½(Δt⁻ + h), each medium's stable step from the saved per-element limits.
+  void start_subcycling_from_common_step();
   bool subcycling() const { return subcycle_; }
   /// Substeps of the solid in the last step (1 without subcycling).
   int last_substeps() const { return last_substeps_; }
@@ -147,7 +150,6 @@ class LagrangeSolver {
   /// Calls io(name, field) for every field of the restart state in file order, `Self` const for saving (solver_state.cpp).
   template <class Self, class IO>
   static void visit_state(Self& self, IO&& io, std::istream* reading = nullptr);
-  void start_subcycling_from_common_step();
   void advance_velocities(double dt_half, double load);
   void apply_velocity_constraints();
   void advance_positions(double dt_half, double dt, double load);
@@ -233,6 +235,7 @@ class LagrangeSolver {
   std::vector<Index> solid_elements_;      ///< every solid block's elements
   std::vector<double> rfx_, rfy_, rfz_;    ///< per node: the remap gap's reaction on the solid this air step [N s]
   double reaction_rate_ = 0.0;             ///< 1 / Σ h_kick of this air step: the reaction's force per impulse [1/s]
+  bool gap_closed_ = false;                ///< the tied nodes' remap gap closed after the last air step's remap (rf* hold its reaction)
   SlipWalls tied_slip_;                    ///< the walls of the tied nodes only (hub nodes on the blade)
   std::vector<double> tfx_, tfy_, tfz_, thx_, thy_, thz_;  ///< tied nodes: the gas's level-n forces, held
   std::vector<double> tx0_, ty0_, tz0_;    ///< tied nodes: x^n (the gas element update reads it)

@@ -95,6 +95,19 @@ void LagrangeSolver::visit_state(Self& s, IO&& io, std::istream* reading) {
       s.stable_dt_of_[0] = dt_solid;
       s.stable_dt_of_[1] = dt_gas;
     }
+    // The remap gap closed after the last air step and its reaction pending (lagrange/subcycle.cpp, step 4). States
+    // written before that closure moved there lack it: their next step closes the gap itself.
+    const bool gap = reading ? state_io::peek_name(*reading) == "subcycle.gap_closed" : s.gap_closed_;
+    if (gap) {
+      int closed = s.gap_closed_ ? 1 : 0;
+      io("subcycle.gap_closed", closed, false);
+      io("subcycle.gap_reaction.x", s.rfx_, false);
+      io("subcycle.gap_reaction.y", s.rfy_, false);
+      io("subcycle.gap_reaction.z", s.rfz_, false);
+      if constexpr (!std::is_const_v<Self>) s.gap_closed_ = closed != 0;
+    } else if constexpr (!std::is_const_v<Self>) {
+      s.gap_closed_ = false;
+    }
   } else if constexpr (!std::is_const_v<Self>) {
     if (reading && s.subcycle_) s.start_subcycling_from_common_step();
   }
@@ -108,6 +121,7 @@ void LagrangeSolver::visit_state(Self& s, IO&& io, std::istream* reading) {
 void LagrangeSolver::start_subcycling_from_common_step() {
   dt_sub_prev_ = 0.0;
   last_substeps_ = 1;
+  gap_closed_ = false;  // the common step left the remap's gap open: the first subcycled step closes it
   const double saved = stable_dt_;
   reduce_dt_limits();
   stable_dt_ = saved;

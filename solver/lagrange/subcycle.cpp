@@ -95,6 +95,7 @@ void LagrangeSolver::set_subcycling(bool on, double solid_cfl) {
   subcycle_ = false;
   last_substeps_ = 1;
   dt_sub_prev_ = 0.0;
+  gap_closed_ = false;
   if (!on || !has_medium_[0] || !has_medium_[1] || !remapper_) return;  // one medium: nothing to subcycle
   if (!(solid_cfl > 0.0)) throw InputError("subcycling: the solid's CFL factor must be positive");
   const Index nn = nodes_.size();
@@ -387,6 +388,7 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
       std::copy_n(b + 8, 12, c.hourglass.begin() + 12 * static_cast<std::ptrdiff_t>(e));
     }
     dt_half_ = dt_half;
+    gap_closed_ = false;  // the stopped run's state at t^n: its gap (closed or not) is closed again if continued
     return false;
   };
 
@@ -397,13 +399,17 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
   //    but the solid is not struck once per air step: a blow on the first substep, an impulse every 3-40 solid steps,
   //    rang the blade's high modes (their kinetic energy 100 times the common step's on the coarse passage) and moved
   //    the passage's pressure ratio by 1 %.
-  double gap_work = 0.0;
-  for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
-  if (!close_tied_gaps(n.cur, rfx_.data(), rfy_.data(), rfz_.data(), gap_work)) return fail();
-  // The air's level-n forces were computed, at the end of the last air step, from the velocities the remap left:
-  // eq. (15)'s hourglass viscosity of the cells on the blade read the gap velocity just closed. Recomputed from the
-  // closed velocities (lagrange_step.cpp, close_tied_gaps_on_held_solid, says what the error was).
-  refresh_gas_forces();
+  //    The last air step closed it after its remap, before the level-n gas forces (step 4 below), so that eq. (15)'s
+  //    hourglass viscosity of the cells on the blade does not read it (lagrange_step.cpp,
+  //    close_tied_gaps_on_held_solid, says what the error was); its reaction waits in rf* (its work was that
+  //    step's). After a common step (a phase change or a common-step restart state) it is closed here and
+  //    the level-n gas forces recomputed from the closed velocities: the same forces, one gas-force pass more.
+  double gap_work = 0.0;  // booked in this step (the closure after the last remap booked its own there)
+  if (!gap_closed_) {
+    for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
+    if (!close_tied_gaps(n.cur, rfx_.data(), rfy_.data(), rfz_.data(), gap_work)) return fail();
+    refresh_gas_forces();
+  }
   reaction_rate_ = 1.0 / (h_first + (ns - 1) * h);
 
   // 1. Partition G over the air step: eqs. (16)-(17) (the whole model's kick: S's velocities are rewritten by its
@@ -480,6 +486,18 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
     n.next.vx[i] = tvx_[t], n.next.vy[i] = tvy_[t], n.next.vz[i] = tvz_[t];
   }
   if (flow_.ale.enabled && !advance_ale()) return fail();
+  // 4. The gap this remap left at the tied nodes, closed before the next level's gas forces (step 0 of the next step
+  //    takes its reaction). Without the remap there is none to close there.
+  //    Its work (the kinetic energy it takes out) is this step's, as the state written after the step is closed.
+  gap_closed_ = false;
+  if (flow_.ale.enabled) {
+    for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
+    double closed_work = 0.0;
+    if (!close_tied_gaps(n.next, rfx_.data(), rfy_.data(), rfz_.data(), closed_work)) return fail();
+    work_of_[1].constraint += closed_work;
+    work_.constraint += closed_work;
+    gap_closed_ = true;
+  }
   compute_gas_forces(true);
   if (!reduce_dt_limits()) return fail();
   std::swap(nodes_.cur, nodes_.next);
