@@ -121,7 +121,20 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
       series.t.back() - (tapered ? std::clamp(options.filter.end_taper_fraction, 0.0, 1.0) : 0.0) * series.duration();
   // The paper's default windows belong to a mode kind: a mode named bending or torsion gets that kind's windows
   // wherever it sits (e.g. torsion alone above --fmin); other modes go by their index in frequency order.
+  // Names from another run's bands (options.names_by_band), or options.names in frequency order.
+  std::vector<std::string> hinted(bands.size());
+  for (const auto& [name, vband] : options.names_by_band) {
+    std::size_t best = bands.size();
+    for (std::size_t m = 0; m < bands.size(); ++m)
+      if (hinted[m].empty() && bands[m].peak_hz >= vband.low_hz && bands[m].peak_hz < vband.high_hz &&
+          (best == bands.size() ||
+           std::abs(bands[m].peak_hz - vband.peak_hz) < std::abs(bands[best].peak_hz - vband.peak_hz)))
+        best = m;
+    if (best < bands.size()) hinted[best] = name;
+  }
+  const bool by_band = !options.names_by_band.empty();
   const auto name_of = [&](std::size_t m) {
+    if (by_band) return hinted[m].empty() ? "mode" + std::to_string(m + 1) : hinted[m];
     return m < options.names.size() ? options.names[m] : "mode" + std::to_string(m + 1);
   };
   const auto kind_of = [&](std::size_t m) -> std::size_t {
@@ -159,8 +172,9 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
     const Window* given_frequency_window = given(options.frequency_windows);
     const Window* given_fit_window = given(options.fit_windows);
     // Asked for: named, given a window, or counted by max_modes. Only such a mode's failure fails the analysis.
-    const bool requested =
-        m < options.names.size() || given_frequency_window || given_fit_window || options.peaks.max_modes > 0;
+    const bool requested = by_band ? !hinted[m].empty()
+                                   : m < options.names.size() || given_frequency_window || given_fit_window ||
+                                         options.peaks.max_modes > 0;
     const std::string label = mode.name + " (" + format_number(f_peak) + " Hz)";
     const double chatter_gap = 0.25 / f_peak;
     const double t0 = series.t.front();
@@ -301,7 +315,15 @@ ImpulseForces impulse_forces_of(const Series& series) {
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options) {
   DampingReport report;
   report.vacuum = analyse_modes(vacuum, options);
-  report.flow = analyse_modes(flow, options);
+  if (options.flow_extra_modes > 0) {  // the flow peaks named after the vacuum modes they lie nearest (damping.hpp)
+    AnalysisOptions fo = options;
+    if (fo.peaks.max_modes > 0) fo.peaks.max_modes += options.flow_extra_modes;
+    fo.names_by_band.clear();
+    for (const auto& m : report.vacuum.modes) fo.names_by_band.emplace_back(m.name, m.band);
+    report.flow = analyse_modes(flow, fo);
+  } else {
+    report.flow = analyse_modes(flow, options);
+  }
   const auto& vm = report.vacuum.modes;
   const auto& fm = report.flow.modes;
   const auto list = [](const std::vector<ModeResult>& modes) {

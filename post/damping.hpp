@@ -45,6 +45,17 @@ struct AnalysisOptions {
   /// A at the mean because both runs get the same impulse; aerodynamic damping during the 0.1 ms impulse changes
   /// A by well under this).
   double amplitude_mismatch = 0.2;
+  /// damping: the flow run's peak search keeps up to this many peaks more than max_modes (the lowest in frequency,
+  /// as max_modes keeps them), and each vacuum mode takes, as its flow mode, the flow peak nearest its frequency
+  /// inside its band, with the vacuum mode's name and windows; the other flow peaks are analysed only if they can be
+  /// (a failure drops them with a warning) and match no vacuum mode. 0: the flow run is searched as the vacuum run.
+  /// For a flow response less a baseline, whose residual forcing (the passage's limit cycle) can put a stronger peak
+  /// beside a weak mode in its band (cases/transonic-rotor/README.md, the torsion study).
+  std::size_t flow_extra_modes = 0;
+  /// analyse_modes: the bands are named after another run's modes (damping's flow run after its vacuum run's): each
+  /// (name, band) names the band whose peak lies inside that band and nearest its peak; the other bands are
+  /// "modeN" (N their 1-based index) and are not requested (a failure drops them). Empty: `names` in frequency order.
+  std::vector<std::pair<std::string, Band>> names_by_band;
 };
 
 /// The paper's default windows for the mode at `index` (0: first bending, 1: first torsion; higher modes take the

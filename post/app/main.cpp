@@ -72,6 +72,7 @@ struct ModeSelectionArgs {
   std::vector<std::string> windows, frequency_windows;
   std::string iw_energy = "kinetic";
   PeakOptions peaks;
+  std::size_t flow_extra_modes = 0;
 
   void add_to(CLI::App* app, const std::string& names_flags) {
     app->add_option(names_flags, names, "labels of the modes in frequency order, e.g. bending,torsion");
@@ -95,6 +96,15 @@ struct ModeSelectionArgs {
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
   }
+  /// The commands with a vacuum and a flow run (damping, figures).
+  void add_flow_options_to(CLI::App* app) {
+    app->add_option("--flow-extra-modes", flow_extra_modes,
+                    "the flow run keeps up to N spectral peaks more than --max-modes, and each vacuum mode takes the "
+                    "flow peak nearest its frequency in its band (for a flow run less a --baseline whose residual "
+                    "forcing puts a stronger peak beside a weak mode)")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+  }
   /// Sets the mode-selection part of `o` (its column and everything else are left as they are).
   void apply_to(AnalysisOptions& o) const {
     o.names = split_names(names);
@@ -104,6 +114,7 @@ struct ModeSelectionArgs {
       throw InputError("--fmax " + std::to_string(peaks.max_frequency_hz) + " must exceed --fmin " +
                        std::to_string(peaks.min_frequency_hz));
     o.peaks = peaks;
+    o.flow_extra_modes = flow_extra_modes;
     o.interface_work.energy =
         iw_energy == "kinetic+strain" ? VibrationEnergy::kinetic_plus_strain : VibrationEnergy::twice_kinetic;
   }
@@ -150,6 +161,7 @@ int main(int argc, char** argv) {
                       "forces the blade by itself); no interface-work estimate then");
   AnalysisArgs damping_args;
   damping_args.add_to(damping);
+  damping_args.selection.add_flow_options_to(damping);
 
   auto* compare = app.add_subcommand("compare", "compare run B against reference A; exit 1 when they differ");
   std::string run_a, run_b, compare_json_file, compare_column = "tip_le_normal";
@@ -183,6 +195,7 @@ int main(int argc, char** argv) {
                       "flow run less it (as damping --baseline)");
   ModeSelectionArgs figure_modes;  // the per-mode fits of Figs. 6-13 and fig_interface_work, as damping's
   figure_modes.add_to(figures, "--mode-names");
+  figure_modes.add_flow_options_to(figures);
 #endif
 
   try {

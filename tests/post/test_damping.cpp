@@ -110,3 +110,46 @@ TEST(Damping, WindowForBendingWithoutNamesGoesToModeOneAndUnusedWindowsAreWarned
   for (const auto& w : r.warnings) unused += w.find("matches no mode") != std::string::npos;
   EXPECT_EQ(unused, 1U);  // bogus only
 }
+
+// A flow response less its baseline can hold the passage's residual forcing beside a weak mode, in that mode's band
+// and stronger than it (the full model's torsion study: the difference's peak at 2290-2320 Hz above the torsion
+// mode's 2550, cases/transonic-rotor/README.md). Searched as the vacuum run (one mode above --fmin), the flow run's one
+// peak is the forcing's, which then passes for the torsion mode. With --flow-extra-modes 1 it keeps two, and the
+// vacuum torsion mode takes the one nearest its frequency: the decaying mode, its ζ_tot recovered.
+TEST(Damping, FlowExtraModesMatchTheModeBesideAStrongerForcedPeak) {
+  synthetic::SyntheticSignal vacuum, flow;
+  vacuum.duration = flow.duration = 0.01;
+  vacuum.noise = flow.noise = 1e-8;
+  vacuum.modes = {{2630.0, 0.017, 5e-5}};
+  flow.seed = 2;
+  const synthetic::SyntheticMode torsion{2550.0, 0.021, 5e-5};
+  flow.modes = {torsion, {2200.0, 0.0, 3e-5, 0.7}};  // undamped: the residual forcing, stronger over the record
+  AnalysisOptions options;
+  options.names = {"torsion"};
+  options.peaks.max_modes = 1;
+  options.peaks.min_frequency_hz = 1800;
+  const auto plain = analyse_damping(vacuum.series(), flow.series(), options);
+  ASSERT_EQ(plain.modes.size(), 1U);
+  options.flow_extra_modes = 1;
+  const auto r = analyse_damping(vacuum.series(), flow.series(), options);
+  ASSERT_EQ(r.modes.size(), 1U);
+  const auto& d = r.modes[0];
+  std::printf("flow mode matched to the vacuum torsion mode: %.1f Hz plain (the forcing), %.1f Hz with one extra "
+              "peak; zeta_tot %.5f (%+.2f %%), zeta_v %.5f (%+.2f %%)\n",
+              plain.modes[0].flow.frequency.frequency_hz, d.flow.frequency.frequency_hz, d.flow_fixed.zeta,
+              percent(d.flow_fixed.zeta, torsion.zeta), d.vacuum_fixed.zeta, percent(d.vacuum_fixed.zeta, 0.017));
+  EXPECT_NEAR(plain.modes[0].flow.band.peak_hz, 2200.0, 20.0);  // the failure this option is for
+  EXPECT_EQ(d.name, "torsion");
+  EXPECT_EQ(d.flow.name, "torsion");
+  EXPECT_NEAR(d.flow.band.peak_hz, damped_hz(torsion), 20.0);
+  EXPECT_NEAR(d.flow.frequency.frequency_hz, damped_hz(torsion), 0.01 * damped_hz(torsion));  // measured +0.3 %
+  // The forcing's tail in the mode's band biases the envelope; stated bound 10 % of ζ_tot (measured +5.6 %).
+  EXPECT_NEAR(d.flow_fixed.zeta, torsion.zeta, 0.10 * torsion.zeta);
+  // The vacuum run is analysed as without the option (its first pass; the second fixes A at both runs' mean).
+  EXPECT_EQ(d.vacuum.fit.zeta, plain.modes[0].vacuum.fit.zeta);
+  EXPECT_EQ(d.vacuum.band.peak_hz, plain.modes[0].vacuum.band.peak_hz);
+  // The forcing's peak is kept, matches no vacuum mode and is reported as skipped.
+  bool skipped = false;
+  for (const auto& w : r.warnings) skipped = skipped || w.find("matches no vacuum mode") != std::string::npos;
+  EXPECT_TRUE(skipped);
+}
