@@ -74,6 +74,22 @@ Window choose_window(const Window* given, Window fallback, const ModesReport& ru
   return clipped;
 }
 
+// The index of the entry not yet used whose band peak lies inside `band` and nearest its peak; items.size() if none.
+// `band_of` gives an entry's Band. Matches one run's peaks to another's modes (analyse_modes' names by band, and
+// analyse_damping's flow mode per vacuum mode).
+template <class T, class BandOf>
+std::size_t nearest_in_band(const std::vector<T>& items, const std::vector<bool>& used, const Band& band,
+                            BandOf band_of) {
+  std::size_t best = items.size();
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const double f = band_of(items[k]).peak_hz;
+    if (!used[k] && f >= band.low_hz && f < band.high_hz &&
+        (best == items.size() || std::abs(f - band.peak_hz) < std::abs(band_of(items[best]).peak_hz - band.peak_hz)))
+      best = k;
+  }
+  return best;
+}
+
 }  // namespace
 
 std::string format_number(double v) {
@@ -123,14 +139,12 @@ ModesReport analyse_modes(const Series& series, const AnalysisOptions& options) 
   // wherever it sits (e.g. torsion alone above --fmin); other modes go by their index in frequency order.
   // Names from another run's bands (options.names_by_band), or options.names in frequency order.
   std::vector<std::string> hinted(bands.size());
+  std::vector<bool> named(bands.size(), false);
   for (const auto& [name, vband] : options.names_by_band) {
-    std::size_t best = bands.size();
-    for (std::size_t m = 0; m < bands.size(); ++m)
-      if (hinted[m].empty() && bands[m].peak_hz >= vband.low_hz && bands[m].peak_hz < vband.high_hz &&
-          (best == bands.size() ||
-           std::abs(bands[m].peak_hz - vband.peak_hz) < std::abs(bands[best].peak_hz - vband.peak_hz)))
-        best = m;
-    if (best < bands.size()) hinted[best] = name;
+    const std::size_t best = nearest_in_band(bands, named, vband, [](const Band& b) -> const Band& { return b; });
+    if (best == bands.size()) continue;
+    hinted[best] = name;
+    named[best] = true;
   }
   const bool by_band = !options.names_by_band.empty();
   const auto name_of = [&](std::size_t m) {
@@ -315,15 +329,13 @@ ImpulseForces impulse_forces_of(const Series& series) {
 DampingReport analyse_damping(const Series& vacuum, const Series& flow, const AnalysisOptions& options) {
   DampingReport report;
   report.vacuum = analyse_modes(vacuum, options);
+  AnalysisOptions flow_options = options;
   if (options.flow_extra_modes > 0) {  // the flow peaks named after the vacuum modes they lie nearest (damping.hpp)
-    AnalysisOptions fo = options;
-    if (fo.peaks.max_modes > 0) fo.peaks.max_modes += options.flow_extra_modes;
-    fo.names_by_band.clear();
-    for (const auto& m : report.vacuum.modes) fo.names_by_band.emplace_back(m.name, m.band);
-    report.flow = analyse_modes(flow, fo);
-  } else {
-    report.flow = analyse_modes(flow, options);
+    if (flow_options.peaks.max_modes > 0) flow_options.peaks.max_modes += options.flow_extra_modes;
+    flow_options.names_by_band.clear();
+    for (const auto& m : report.vacuum.modes) flow_options.names_by_band.emplace_back(m.name, m.band);
   }
+  report.flow = analyse_modes(flow, flow_options);
   const auto& vm = report.vacuum.modes;
   const auto& fm = report.flow.modes;
   const auto list = [](const std::vector<ModeResult>& modes) {
@@ -334,12 +346,8 @@ DampingReport analyse_damping(const Series& vacuum, const Series& flow, const An
   std::vector<bool> flow_used(fm.size(), false);
   for (std::size_t m = 0; m < vm.size(); ++m) {
     // The flow mode whose spectral peak lies in the vacuum mode's band (the nearest if several).
-    std::size_t match = fm.size();
-    for (std::size_t k = 0; k < fm.size(); ++k)
-      if (!flow_used[k] && fm[k].band.peak_hz >= vm[m].band.low_hz && fm[k].band.peak_hz < vm[m].band.high_hz &&
-          (match == fm.size() || std::abs(fm[k].band.peak_hz - vm[m].band.peak_hz) <
-                                     std::abs(fm[match].band.peak_hz - vm[m].band.peak_hz)))
-        match = k;
+    const std::size_t match =
+        nearest_in_band(fm, flow_used, vm[m].band, [](const ModeResult& r) -> const Band& { return r.band; });
     if (match == fm.size()) {
       const std::string what = "no flow mode in the vacuum " + vm[m].name + " band " + format_number(vm[m].band.low_hz) +
                                "-" + format_number(vm[m].band.high_hz) + " Hz (flow run " + report.flow.source + " has " +

@@ -487,17 +487,14 @@ bool LagrangeSolver::advance_subcycled(double dt_half, double dt, double load, c
   }
   if (flow_.ale.enabled && !advance_ale()) return fail();
   // 4. The gap this remap left at the tied nodes, closed before the next level's gas forces (step 0 of the next step
-  //    takes its reaction). Without the remap there is none to close there.
+  //    takes its reaction; with a Lagrangian gas there is none beyond round-off, and the closure is as cheap).
   //    Its work (the kinetic energy it takes out) is this step's, as the state written after the step is closed.
-  gap_closed_ = false;
-  if (flow_.ale.enabled) {
-    for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
-    double closed_work = 0.0;
-    if (!close_tied_gaps(n.next, rfx_.data(), rfy_.data(), rfz_.data(), closed_work)) return fail();
-    work_of_[1].constraint += closed_work;
-    work_.constraint += closed_work;
-    gap_closed_ = true;
-  }
+  for (Index i : part_nodes_) rfx_[i] = rfy_[i] = rfz_[i] = 0.0;
+  double closed_work = 0.0;
+  if (!close_tied_gaps(n.next, rfx_.data(), rfy_.data(), rfz_.data(), closed_work)) return fail();
+  work_of_[1].constraint += closed_work;
+  work_.constraint += closed_work;
+  gap_closed_ = true;
   compute_gas_forces(true);
   if (!reduce_dt_limits()) return fail();
   std::swap(nodes_.cur, nodes_.next);
